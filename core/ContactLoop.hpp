@@ -1,0 +1,164 @@
+#pragma once
+// The one generic contact kernel: for every flowing particle, the sum of its contact forces and
+// torques over its neighbour row (and over the walls, when the scene has any), plus gravity.
+// Every pair is evaluated from the side of its lower global id and its force is negated for the
+// other side, so f_ij = -f_ji bit for bit; each particle sums its row in partner-gid order, so the
+// result does not depend on the thread count. No atomics.
+#include <Kokkos_Core.hpp>
+
+#include "core/Box.hpp"
+#include "core/NeighborList.hpp"
+#include "core/Particles.hpp"
+#include "physics/ContactLaw.hpp"
+#include "physics/PlaneWall.hpp"
+
+namespace repose {
+
+constexpr int max_walls = 4;
+
+// Per-particle by-products of the force evaluation, reduced for the log and the energy ledger.
+template <class Space>
+struct ContactStats {
+  template <class T> using View = Kokkos::View<T, Kokkos::LayoutRight, typename Space::memory_space>;
+  View<double*> elastic;        // elastic energy of the contacts this particle owns
+  View<double* [3]> dissipated; // cumulative: normal damping, tangential damping, sliding
+  View<int* [3]> contacts;      // contacts with flowing partners, with frozen partners, sliding ones
+  View<double*> max_overlap;    // largest overlap / smaller diameter among i's contacts
+  View<double** [3]> wall_shear; // tangential spring of (i, wall w)
+
+  void resize(int n) {
+    elastic = View<double*>("elastic", n);
+    dissipated = View<double* [3]>("dissipated", n);
+    contacts = View<int* [3]>("contacts", n);
+    max_overlap = View<double*>("max_overlap", n);
+    wall_shear = View<double** [3]>("wall_shear", n, max_walls);
+  }
+};
+
+template <class View>
+KOKKOS_INLINE_FUNCTION Vec3 load_spring(const View& v, int i, int k) { return {v(i, k, 0), v(i, k, 1), v(i, k, 2)}; }
+template <class View>
+KOKKOS_INLINE_FUNCTION void store_spring(const View& v, int i, int k, const Vec3& s) {
+  v(i, k, 0) = s.x; v(i, k, 1) = s.y; v(i, k, 2) = s.z;
+}
+
+struct WallSet {
+  int count = 0;
+  PlaneWall wall[max_walls];
+};
+
+template <class Space, class Law, bool HasWalls>
+struct ContactKernel {
+  template <class T> using View = Kokkos::View<T, Kokkos::LayoutRight, typename Space::memory_space>;
+  Particles<Space> p;
+  NeighborList<Space> list;
+  ContactStats<Space> stats;
+  ContactParams params;
+  WallSet walls;
+  Box box;
+  Vec3 gravity;
+  double dt;
+
+  void run() {
+    Kokkos::Profiling::pushRegion("repose::ContactKernel");
+    Kokkos::parallel_for("repose::contact_forces", Kokkos::RangePolicy<Space>(0, p.n), *this);
+    Kokkos::Profiling::popRegion();
+  }
+
+  struct Accumulator {
+    Vec3 f, torque;
+    double elastic = 0, diss[3] = {0, 0, 0}, max_overlap = 0;
+    int contacts[3] = {0, 0, 0};
+    KOKKOS_INLINE_FUNCTION void add_ledger(const ContactForce& c) {
+      elastic += c.energy; diss[0] += c.diss_n; diss[1] += c.diss_t; diss[2] += c.diss_slide;
+    }
+  };
+
+  KOKKOS_INLINE_FUNCTION void operator()(int i) const {
+    if (p.flag(i) == Frozen) {
+      store3(p.f, i, Vec3()); store3(p.torque, i, Vec3());
+      return;
+    }
+    Accumulator acc;
+    for (int k = 0; k < list.count(i); ++k) pair(i, k, acc);
+    if constexpr (HasWalls)
+      for (int w = 0; w < walls.count; ++w) wall(i, w, acc);
+    acc.f += p.mass(i) * gravity;
+    store3(p.f, i, acc.f);
+    store3(p.torque, i, acc.torque);
+    stats.elastic(i) = acc.elastic;
+    for (int d = 0; d < 3; ++d) {
+      stats.dissipated(i, d) += acc.diss[d];
+      stats.contacts(i, d) = acc.contacts[d];
+    }
+    stats.max_overlap(i) = acc.max_overlap;
+  }
+
+  KOKKOS_INLINE_FUNCTION void pair(int i, int k, Accumulator& acc) const {
+    const int j = list.neigh(i, k);
+    const bool i_first = p.gid(i) < p.gid(j);
+    const int a = i_first ? i : j, b = i_first ? j : i;
+    Vec3 del = load3(p.x, a) - load3(p.x, b);
+    box.minimum_image(del);
+    const double rsq = norm2(del), ra = p.radius(a), rb = p.radius(b), radsum = ra + rb;
+    if (rsq >= radsum * radsum) {
+      if constexpr (Law::has_history) for (int d = 0; d < 3; ++d) list.shear(i, k, d) = 0.0;
+      return;
+    }
+    ContactGeometry g;
+    g.del = del;
+    g.r = std::sqrt(rsq);
+    g.rinv = 1.0 / g.r;
+    g.overlap = radsum - g.r;
+    g.reff = ra * rb / radsum;
+    const double ma = p.mass(a), mb = p.mass(b);
+    g.meff = p.flag(a) == Frozen ? mb : p.flag(b) == Frozen ? ma : ma * mb / (ma + mb);
+    g.vr = load3(p.v, a) - load3(p.v, b);
+    if constexpr (Law::needs_rotation) g.wr = g.rinv * (ra * load3(p.omega, a) + rb * load3(p.omega, b));
+    Vec3 s;
+    if constexpr (Law::has_history) s = load_spring(list.shear, i, k);
+    const ContactForce c = Law::evaluate(params, dt, g, s);
+    if constexpr (Law::has_history) store_spring(list.shear, i, k, s);
+    const Vec3 tor = g.rinv * cross(del, c.ft);
+    if (i_first) { acc.f += c.f; acc.torque -= ra * tor; }
+    else         { acc.f -= c.f; acc.torque -= rb * tor; }
+    const bool partner_frozen = p.flag(j) == Frozen;
+    if (i_first || partner_frozen) acc.add_ledger(c);   // each pair's energy counted once
+    ++acc.contacts[partner_frozen ? 1 : 0];
+    if (c.sliding) ++acc.contacts[2];
+    const double ratio = g.overlap / (2.0 * kmin(ra, rb));
+    if (ratio > acc.max_overlap) acc.max_overlap = ratio;
+  }
+
+  KOKKOS_INLINE_FUNCTION void wall(int i, int w, Accumulator& acc) const {
+    const PlaneWall& pw = walls.wall[w];
+    const Vec3 xi = load3(p.x, i);
+    const double dist = dot(xi - pw.point, pw.normal), ri = p.radius(i);
+    if (dist >= ri) {
+      if constexpr (Law::has_history) for (int d = 0; d < 3; ++d) stats.wall_shear(i, w, d) = 0.0;
+      return;
+    }
+    ContactGeometry g;
+    g.del = dist * pw.normal;
+    g.r = dist;
+    g.rinv = 1.0 / dist;
+    g.overlap = ri - dist;
+    g.reff = ri;
+    g.meff = p.mass(i);
+    g.vr = load3(p.v, i);
+    if constexpr (Law::needs_rotation) g.wr = (ri * g.rinv) * load3(p.omega, i);
+    Vec3 s;
+    if constexpr (Law::has_history) s = load_spring(stats.wall_shear, i, w);
+    const ContactForce c = Law::evaluate(pw.params, dt, g, s);
+    if constexpr (Law::has_history) store_spring(stats.wall_shear, i, w, s);
+    acc.f += c.f;
+    acc.torque -= ri * (g.rinv * cross(g.del, c.ft));
+    acc.add_ledger(c);
+    ++acc.contacts[1];
+    if (c.sliding) ++acc.contacts[2];
+    const double ratio = g.overlap / (2.0 * ri);
+    if (ratio > acc.max_overlap) acc.max_overlap = ratio;
+  }
+};
+
+}  // namespace repose

@@ -1,0 +1,39 @@
+#pragma once
+// Everything an engine needs besides the particles: box, gravity, contact law and its parameters,
+// walls, time step and neighbour skin. Filled from the run configuration (core/Config.hpp).
+#include <string>
+#include <vector>
+
+#include "core/Box.hpp"
+#include "physics/ContactParams.hpp"
+#include "physics/Gravity.hpp"
+#include "physics/PlaneWall.hpp"
+
+namespace repose {
+
+struct EngineSetup {
+  Box box;
+  Gravity gravity{1.0, 24.0};
+  std::string normal_model = "hooke";  // "hooke" or "hertz"
+  bool friction = true;                // false: no tangential force, no history, no rotation
+  ContactParams params;
+  std::vector<PlaneWall> walls;
+  double dt = 1.0e-4;
+  double skin = 0.1;
+  int check_every = 100;               // steps between overlap checks (NaN is checked every step)
+};
+
+// One line of thermodynamic output and the energy ledger (flowing particles only).
+struct Thermo {
+  long step = 0;
+  double time = 0;
+  int n_flowing = 0;
+  double ke_trans = 0, ke_rot = 0, pe_grav = 0, elastic = 0;
+  double diss_normal = 0, diss_tangential = 0, diss_sliding = 0;
+  double z_flowing = 0, z_all = 0, sliding_fraction = 0, max_overlap = 0;
+  double total() const {
+    return ke_trans + ke_rot + pe_grav + elastic + diss_normal + diss_tangential + diss_sliding;
+  }
+};
+
+}  // namespace repose

@@ -1,0 +1,53 @@
+#pragma once
+// A contact law = a normal model (Hooke, Hertz) x a tangential model (Frictionless, CundallStrack),
+// composed at compile time like HOOMD-blue's pair evaluators: the generic contact loop in core/
+// calls evaluate() and never knows which law it runs, and a frictionless law carries no history.
+#include "physics/ContactGeometry.hpp"
+#include "physics/ContactParams.hpp"
+#include "physics/CundallStrack.hpp"
+#include "physics/Frictionless.hpp"
+#include "physics/HertzNormal.hpp"
+#include "physics/HookeNormal.hpp"
+
+namespace repose {
+
+template <class Normal, class Tangential>
+struct ContactLaw {
+  using normal_model = Normal;
+  using tangential_model = Tangential;
+  static constexpr bool has_history = Tangential::has_history;
+  static constexpr bool needs_rotation = Tangential::has_history;
+
+  // Evaluates the contact of i with its partner; `shear` is the pair's tangential spring, updated.
+  // The arithmetic is LAMMPS' (pair_gran_hooke_history.cpp) so that the two codes agree to round-off.
+  KOKKOS_INLINE_FUNCTION static ContactForce evaluate(const ContactParams& p, double dt,
+                                                      const ContactGeometry& g, Vec3& shear) {
+    ContactForce out;
+    const double rsqinv = g.rinv * g.rinv;
+    const double vnnr = dot(g.vr, g.del);
+    const Vec3 vn = (vnnr * rsqinv) * g.del;
+    const double scale = Normal::scale(g.overlap, g.reff);
+    double ccel = (p.kn * g.overlap * g.rinv - g.meff * p.gamma_n * vnnr * rsqinv) * scale;
+    if (p.limit_damping && ccel < 0.0) ccel = 0.0;
+    out.f = ccel * g.del;
+    out.fn = ccel * g.r;
+    out.energy = Normal::energy(p.kn, g.overlap, g.reff);
+    // Dissipated = work drawn by the normal force - energy stored in the spring, using
+    // d(delta)/dt = -v_n: the dashpot's m gamma v_n^2, or the whole spring power while clipped.
+    const double spring = p.kn * g.overlap * scale;
+    out.diss_n = (spring - out.fn) * vnnr * g.rinv * dt;
+    if constexpr (Tangential::has_history) {
+      const Vec3 vt = g.vr - vn;
+      const Vec3 vtr = vt + cross(g.del, g.wr);  // contact-point velocity, rotation included
+      Tangential::apply(p, dt, scale, g, vtr, shear, out);
+    }
+    return out;
+  }
+};
+
+using HookeFrictionless = ContactLaw<HookeNormal, Frictionless>;
+using HookeHistory = ContactLaw<HookeNormal, CundallStrack>;
+using HertzFrictionless = ContactLaw<HertzNormal, Frictionless>;
+using HertzHistory = ContactLaw<HertzNormal, CundallStrack>;
+
+}  // namespace repose

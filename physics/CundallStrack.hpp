@@ -1,0 +1,54 @@
+#pragma once
+// Cundall-Strack tangential spring and dashpot with a Coulomb cap, exactly as LAMMPS
+// gran/hooke/history and gran/hertz/history: the stored displacement grows by v_t dt, is rotated
+// back into the tangent plane each step, and is truncated so that |F_t| = mu |F_n| when it slides.
+#include "physics/ContactGeometry.hpp"
+#include "physics/ContactParams.hpp"
+
+namespace repose {
+
+struct CundallStrack {
+  static constexpr const char* name = "cundall-strack";
+  static constexpr bool has_history = true;
+
+  // scale: the normal model's factor (sqrt(delta R) for Hertz, 1 for Hooke); vtr: relative
+  // tangential velocity at the contact point; shear: the pair's stored displacement, updated here.
+  KOKKOS_INLINE_FUNCTION static void apply(const ContactParams& p, double dt, double scale,
+                                           const ContactGeometry& g, const Vec3& vtr, Vec3& shear,
+                                           ContactForce& out) {
+    const double kt = p.kt * scale, damp = g.meff * p.gamma_t * scale;
+    const double e_old = 0.5 * kt * norm2(shear);
+    shear += dt * vtr;
+    const double shrmag2 = norm2(shear);
+    // Rotate the spring back into the tangent plane (remove its normal component).
+    const double rsht = dot(shear, g.del) * g.rinv * g.rinv;
+    shear -= rsht * g.del;
+    Vec3 fs = -(kt * shear + damp * vtr);
+    const double fsmag = std::sqrt(norm2(fs));
+    const double fcap = p.mu * std::fabs(out.fn);
+    double diss_damp = damp * norm2(vtr) * dt;
+    if (fsmag > fcap) {
+      if (shrmag2 != 0.0) {
+        // Truncate the spring so that spring + dashpot sit exactly on the Coulomb limit.
+        const double ratio = fcap / fsmag;
+        const Vec3 lag = (g.meff * p.gamma_t / p.kt) * vtr;
+        shear = ratio * (shear + lag) - lag;
+        fs = ratio * fs;
+      } else {
+        fs = Vec3();
+      }
+      out.sliding = true;
+      diss_damp = 0.0;
+    }
+    const double e_new = 0.5 * kt * norm2(shear);
+    // Work the tangential force drew from the particles this step, minus what the spring stored.
+    const double diss = -dot(fs, vtr) * dt - (e_new - e_old);
+    out.diss_t = diss_damp;
+    out.diss_slide = diss - diss_damp;
+    out.energy += e_new;
+    out.ft = fs;
+    out.f += fs;
+  }
+};
+
+}  // namespace repose
