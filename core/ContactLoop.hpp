@@ -20,14 +20,17 @@ constexpr int max_walls = 4;
 template <class Space>
 struct ContactStats {
   template <class T> using View = Kokkos::View<T, Kokkos::LayoutRight, typename Space::memory_space>;
-  View<double*> elastic;        // elastic energy of the contacts this particle owns
-  View<double* [3]> dissipated; // cumulative: normal damping, tangential damping, sliding
+  View<double* [2]> elastic;    // elastic energy (normal, tangential springs) of the contacts i owns
+  // Cumulative energy drawn from particle i: [0] by normal dashpots, [1] by tangential dashpots,
+  // [2] by all tangential forces (dashpot, spring, Coulomb). Sliding losses follow as
+  // [2] - [1] - stored tangential spring energy (measure_thermo).
+  View<double* [3]> dissipated;
   View<int* [3]> contacts;      // contacts with flowing partners, with frozen partners, sliding ones
   View<double*> max_overlap;    // largest overlap / smaller diameter among i's contacts
   View<double** [3]> wall_shear; // tangential spring of (i, wall w)
 
   void resize(int n) {
-    elastic = View<double*>("elastic", n);
+    elastic = View<double* [2]>("elastic", n);
     dissipated = View<double* [3]>("dissipated", n);
     contacts = View<int* [3]>("contacts", n);
     max_overlap = View<double*>("max_overlap", n);
@@ -65,13 +68,14 @@ struct ContactKernel {
     Kokkos::Profiling::popRegion();
   }
 
+  // Sums over i's contacts. fd_n, fd_t, td_t: non-conservative forces and torque on i, whose power
+  // is taken with the full-step velocity v(t+dt) = v(t+dt/2) + dt/2 f/m once the sum is complete,
+  // which is what velocity Verlet applies; the half-step velocity alone would make the ledger O(dt).
   struct Accumulator {
-    Vec3 f, torque;
-    double elastic = 0, diss[3] = {0, 0, 0}, max_overlap = 0;
+    Vec3 f, torque, ft, fd_n, fd_t, td_t;
+    double energy_n = 0, energy_t = 0, max_overlap = 0;
     int contacts[3] = {0, 0, 0};
-    KOKKOS_INLINE_FUNCTION void add_ledger(const ContactForce& c) {
-      elastic += c.energy; diss[0] += c.diss_n; diss[1] += c.diss_t; diss[2] += c.diss_slide;
-    }
+    KOKKOS_INLINE_FUNCTION void add_owned(const ContactForce& c) { energy_n += c.energy_n; energy_t += c.energy_t; }
   };
 
   KOKKOS_INLINE_FUNCTION void operator()(int i) const {
@@ -86,11 +90,15 @@ struct ContactKernel {
     acc.f += p.mass(i) * gravity;
     store3(p.f, i, acc.f);
     store3(p.torque, i, acc.torque);
-    stats.elastic(i) = acc.elastic;
-    for (int d = 0; d < 3; ++d) {
-      stats.dissipated(i, d) += acc.diss[d];
-      stats.contacts(i, d) = acc.contacts[d];
-    }
+    const double m = p.mass(i), inertia = 0.4 * m * p.radius(i) * p.radius(i);
+    const Vec3 v_full = load3(p.v, i) + (0.5 * dt / m) * acc.f;
+    const Vec3 w_full = load3(p.omega, i) + (0.5 * dt / inertia) * acc.torque;
+    stats.elastic(i, 0) = acc.energy_n;
+    stats.elastic(i, 1) = acc.energy_t;
+    stats.dissipated(i, 0) -= dot(acc.fd_n, v_full) * dt;
+    stats.dissipated(i, 1) -= (dot(acc.fd_t, v_full) + dot(acc.td_t, w_full)) * dt;
+    stats.dissipated(i, 2) -= (dot(acc.ft, v_full) + dot(acc.torque, w_full)) * dt;
+    for (int d = 0; d < 3; ++d) stats.contacts(i, d) = acc.contacts[d];
     stats.max_overlap(i) = acc.max_overlap;
   }
 
@@ -120,10 +128,14 @@ struct ContactKernel {
     const ContactForce c = Law::evaluate(params, dt, g, s);
     if constexpr (Law::has_history) store_spring(list.shear, i, k, s);
     const Vec3 tor = g.rinv * cross(del, c.ft);
-    if (i_first) { acc.f += c.f; acc.torque -= ra * tor; }
-    else         { acc.f -= c.f; acc.torque -= rb * tor; }
+    const Vec3 tor_d = g.rinv * cross(del, c.fd_t);
+    const double ri = i_first ? ra : rb;
+    if (i_first) { acc.f += c.f; acc.ft += c.ft; acc.fd_n += c.fd_n; acc.fd_t += c.fd_t; }
+    else         { acc.f -= c.f; acc.ft -= c.ft; acc.fd_n -= c.fd_n; acc.fd_t -= c.fd_t; }
+    acc.torque -= ri * tor;
+    acc.td_t -= ri * tor_d;
     const bool partner_frozen = p.flag(j) == Frozen;
-    if (i_first || partner_frozen) acc.add_ledger(c);   // each pair's energy counted once
+    if (i_first || partner_frozen) acc.add_owned(c);   // each pair's energies counted once
     ++acc.contacts[partner_frozen ? 1 : 0];
     if (c.sliding) ++acc.contacts[2];
     const double ratio = g.overlap / (2.0 * kmin(ra, rb));
@@ -152,8 +164,12 @@ struct ContactKernel {
     const ContactForce c = Law::evaluate(pw.params, dt, g, s);
     if constexpr (Law::has_history) store_spring(stats.wall_shear, i, w, s);
     acc.f += c.f;
+    acc.ft += c.ft;
+    acc.fd_n += c.fd_n;
+    acc.fd_t += c.fd_t;
     acc.torque -= ri * (g.rinv * cross(g.del, c.ft));
-    acc.add_ledger(c);
+    acc.td_t -= ri * (g.rinv * cross(g.del, c.fd_t));
+    acc.add_owned(c);
     ++acc.contacts[1];
     if (c.sliding) ++acc.contacts[2];
     const double ratio = g.overlap / (2.0 * ri);

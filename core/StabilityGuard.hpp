@@ -46,9 +46,10 @@ inline void check_time_step(const EngineSetup& s, const HostParticles& p,
   std::ostringstream m;
   m << "time step dt = " << s.dt << " against the shortest contact time t_c = " << tc << " (t_c/dt = "
     << tc / s.dt << ")";
-  if (s.dt > tc / 10.0)
-    throw NumericalError(m.str() + ": above t_c/10, contacts would not be resolved. Cure: set dt <= " +
-                         std::to_string(tc / 25.0) + " (t_c/25) or soften k_n.");
+  if (s.dt > tc / 10.0) {
+    m << ": above t_c/10, contacts would not be resolved. Cure: set dt <= " << tc / 25.0 << " (t_c/25) or soften k_n.";
+    throw NumericalError(m.str());
+  }
   if (s.dt > tc / 25.0) warn("warning: " + m.str() + " is above t_c/25; results may depend on dt.");
 }
 

@@ -35,10 +35,13 @@ Thermo measure_thermo(const Particles<Space>& p, const ContactStats<Space>& st, 
     return 0.2 * m(i) * r(i) * r(i) * (w(i, 0) * w(i, 0) + w(i, 1) * w(i, 1) + w(i, 2) * w(i, 2)); });
   t.pe_grav = sum_flowing(p, KOKKOS_LAMBDA(int i) {
     return -m(i) * (g.x * (x(i, 0) + image(i, 0) * lx) + g.y * (x(i, 1) + image(i, 1) * ly) + g.z * x(i, 2)); });
-  t.elastic = sum_flowing(p, KOKKOS_LAMBDA(int i) { return elastic(i); });
+  const double e_t = sum_flowing(p, KOKKOS_LAMBDA(int i) { return elastic(i, 1); });
+  t.elastic = sum_flowing(p, KOKKOS_LAMBDA(int i) { return elastic(i, 0); }) + e_t;
   t.diss_normal = sum_flowing(p, KOKKOS_LAMBDA(int i) { return diss(i, 0); });
   t.diss_tangential = sum_flowing(p, KOKKOS_LAMBDA(int i) { return diss(i, 1); });
-  t.diss_sliding = sum_flowing(p, KOKKOS_LAMBDA(int i) { return diss(i, 2); });
+  // Energy drawn by tangential forces that is neither stored in the springs nor taken by their
+  // dashpots: Coulomb sliding (spring truncation) and the re-rotation of the springs.
+  t.diss_sliding = sum_flowing(p, KOKKOS_LAMBDA(int i) { return diss(i, 2); }) - t.diss_tangential - e_t;
   // Each flowing-flowing contact appears in both partners' rows; a base contact in one row only.
   const double cf = sum_flowing(p, KOKKOS_LAMBDA(int i) { return double(contacts(i, 0)); });
   const double cb = sum_flowing(p, KOKKOS_LAMBDA(int i) { return double(contacts(i, 1)); });

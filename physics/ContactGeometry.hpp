@@ -21,10 +21,11 @@ struct ContactForce {
   Vec3 f;                // total force on i
   Vec3 ft;               // its tangential part (the loop turns it into torques)
   double fn = 0;         // signed normal force magnitude (negative: attractive dashpot)
-  double energy = 0;     // elastic energy stored in the normal and tangential springs
-  double diss_n = 0;     // energy dissipated this step by normal damping
-  double diss_t = 0;     // by tangential damping
-  double diss_slide = 0; // by Coulomb sliding
+  double energy_n = 0;   // elastic energy stored in the normal spring
+  double energy_t = 0;   // and in the tangential spring
+  // The non-conservative parts of f: the normal dashpot (or, while clipped, minus the spring) and
+  // the tangential dashpot. The loop turns them into dissipated power with the full-step velocity.
+  Vec3 fd_n, fd_t;
   bool sliding = false;  // the tangential force is at the Coulomb limit
 };
 

@@ -31,11 +31,8 @@ struct ContactLaw {
     if (p.limit_damping && ccel < 0.0) ccel = 0.0;
     out.f = ccel * g.del;
     out.fn = ccel * g.r;
-    out.energy = Normal::energy(p.kn, g.overlap, g.reff);
-    // Dissipated = work drawn by the normal force - energy stored in the spring, using
-    // d(delta)/dt = -v_n: the dashpot's m gamma v_n^2, or the whole spring power while clipped.
-    const double spring = p.kn * g.overlap * scale;
-    out.diss_n = (spring - out.fn) * vnnr * g.rinv * dt;
+    out.energy_n = Normal::energy(p.kn, g.overlap, g.reff);
+    out.fd_n = (ccel - p.kn * g.overlap * g.rinv * scale) * g.del;  // force minus its spring part
     if constexpr (Tangential::has_history) {
       const Vec3 vt = g.vr - vn;
       const Vec3 vtr = vt + cross(g.del, g.wr);  // contact-point velocity, rotation included

@@ -17,7 +17,6 @@ struct CundallStrack {
                                            const ContactGeometry& g, const Vec3& vtr, Vec3& shear,
                                            ContactForce& out) {
     const double kt = p.kt * scale, damp = g.meff * p.gamma_t * scale;
-    const double e_old = 0.5 * kt * norm2(shear);
     shear += dt * vtr;
     const double shrmag2 = norm2(shear);
     // Rotate the spring back into the tangent plane (remove its normal component).
@@ -26,7 +25,6 @@ struct CundallStrack {
     Vec3 fs = -(kt * shear + damp * vtr);
     const double fsmag = std::sqrt(norm2(fs));
     const double fcap = p.mu * std::fabs(out.fn);
-    double diss_damp = damp * norm2(vtr) * dt;
     if (fsmag > fcap) {
       if (shrmag2 != 0.0) {
         // Truncate the spring so that spring + dashpot sit exactly on the Coulomb limit.
@@ -38,14 +36,9 @@ struct CundallStrack {
         fs = Vec3();
       }
       out.sliding = true;
-      diss_damp = 0.0;
     }
-    const double e_new = 0.5 * kt * norm2(shear);
-    // Work the tangential force drew from the particles this step, minus what the spring stored.
-    const double diss = -dot(fs, vtr) * dt - (e_new - e_old);
-    out.diss_t = diss_damp;
-    out.diss_slide = diss - diss_damp;
-    out.energy += e_new;
+    out.fd_t = fs + kt * shear;  // the force minus its spring part: the dashpot (scaled when sliding)
+    out.energy_t = 0.5 * kt * norm2(shear);
     out.ft = fs;
     out.f += fs;
   }

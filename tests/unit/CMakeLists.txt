@@ -8,3 +8,6 @@ endfunction()
 
 find_package(GTest REQUIRED)
 repose_unit_test(test_impacts)
+repose_unit_test(test_neighbors)
+repose_unit_test(test_determinism)
+repose_unit_test(test_conservation)
