@@ -1,2 +1,75 @@
+// The `repose` command line: run, info, plot (and --version).
+#include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
-int main(int argc, char** argv) { Kokkos::ScopeGuard g(argc, argv); return 0; }
+
+#include <cstdlib>
+#include <iostream>
+
+#include "core/BuildInfo.hpp"
+#include "core/NumericalError.hpp"
+#include "core/RunConfig.hpp"
+#include "core/Simulation.hpp"
+
+namespace {
+
+int run_command(const std::string& config, const std::vector<std::string>& overrides) {
+  try {
+    const repose::RunConfig c = repose::load_config(config, overrides);
+    repose::run_simulation(c, std::cout);
+    return 0;
+  } catch (const repose::ConfigError& e) {
+    std::cerr << "repose: configuration error: " << e.what() << "\n";
+    return 2;
+  } catch (const repose::NumericalError& e) {
+    std::cerr << "repose: numerical error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "repose: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int plot_command(const std::string& output, const std::string& dir) {
+  const std::string cmd = std::string("/usr/bin/env python3 \"") + REPOSE_PLOT_SCRIPT + "\" \"" + output + "\" --out \"" + dir + "\"";
+  return std::system(cmd.c_str()) == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Repose: soft-sphere DEM for dense granular flow, with in-situ analysis"};
+  app.require_subcommand(0, 1);
+  bool version = false;
+  app.add_flag("--version", version, "print the version, Kokkos backends, MPI and HDF5 and exit");
+
+  auto* run = app.add_subcommand("run", "run a simulation from a TOML configuration (docs/config.md)");
+  std::string config;
+  std::vector<std::string> overrides;
+  run->add_option("config", config, "configuration file")->required()->check(CLI::ExistingFile);
+  run->add_option("--set", overrides, "override a key, e.g. --set contact.mu=0.3 (repeatable)");
+
+  auto* info = app.add_subcommand("info", "print what this build contains");
+  (void)info;
+
+  auto* plot = app.add_subcommand("plot", "make the figures of a run's HDF5 output (PNG and PDF)");
+  std::string output, outdir = ".";
+  plot->add_option("output", output, "HDF5 file written by `repose run`")->required()->check(CLI::ExistingFile);
+  plot->add_option("--out", outdir, "folder for the figures");
+
+  CLI11_PARSE(app, argc, argv);
+  // Thread binding as Kokkos recommends, unless the user chose otherwise.
+  setenv("OMP_PROC_BIND", "spread", 0);
+  setenv("OMP_PLACES", "threads", 0);
+  if (version || app.got_subcommand(info)) {
+    Kokkos::ScopeGuard kokkos(argc, argv);
+    std::cout << repose::format(repose::build_info()) << "\n";
+    return 0;
+  }
+  if (app.got_subcommand(plot)) return plot_command(output, outdir);
+  if (app.got_subcommand(run)) {
+    Kokkos::ScopeGuard kokkos(argc, argv);
+    return run_command(config, overrides);
+  }
+  std::cout << app.help();
+  return 0;
+}

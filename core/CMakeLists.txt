@@ -1,15 +1,30 @@
 add_library(repose_core
   AtomicFile.cpp
+  BuildInfo.cpp
   ChuteScene.cpp
+  Hdf5File.cpp
   LammpsData.cpp
   MakeEngine.cpp
+  RunConfig.cpp
+  Simulation.cpp
 )
 add_library(Repose::core ALIAS repose_core)
 target_include_directories(repose_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/repose>)
-target_link_libraries(repose_core PUBLIC Kokkos::kokkos)
+target_link_libraries(repose_core PUBLIC Kokkos::kokkos MPI::MPI_C ${HDF5_C_LIBRARIES}
+                                  PRIVATE tomlplusplus::tomlplusplus)
+target_include_directories(repose_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(repose_core PUBLIC ${HDF5_C_DEFINITIONS})
 target_compile_features(repose_core PUBLIC cxx_std_17)
 if(REPOSE_FORCE_SERIAL)
   target_compile_definitions(repose_core PUBLIC REPOSE_FORCE_SERIAL)
 endif()
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE REPOSE_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT REPOSE_GIT_HASH)
+  set(REPOSE_GIT_HASH "unknown")
+endif()
+set_source_files_properties(BuildInfo.cpp PROPERTIES COMPILE_DEFINITIONS
+  "REPOSE_VERSION=\"${PROJECT_VERSION}\";REPOSE_GIT_HASH=\"${REPOSE_GIT_HASH}\"")

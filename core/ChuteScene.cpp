@@ -63,25 +63,31 @@ Scene build_chute_base(const ChuteSpec& spec, const std::function<void(const std
   const double px = spec.lx / tx, py = spec.ly / ty;
   std::mt19937_64 rng(spec.seed);
   // Pour a bed about 5 base diameters deep onto a flat frictional floor.
-  const double spacing = 2.0 * rb * 1.05;
+  // A loose jittered lattice with random velocities, so the bed falls into a random arrangement.
+  const double spacing = 2.0 * rb * 1.1;
   const int per_layer = int(px / spacing) * int(py / spacing);
-  const int n_bed = per_layer * int(std::ceil(5.0 / 1.05 / 0.85));
-  std::vector<Sphere> bed = lattice_fill(n_bed, px, py, 0.0, spacing, rb, rb, 0.0, rng);
+  const int n_bed = per_layer * 5;
+  std::vector<Sphere> bed = lattice_fill(n_bed, px, py, 0.0, spacing, rb, rb, 0.5, rng);
   EngineSetup setup;
   setup.box.hi[0] = px; setup.box.hi[1] = py;
   setup.gravity = {1.0, 0.0};
-  // Softer, more strongly damped contacts settle the bed quickly; its geometry is what matters.
+  // Softer, strongly damped contacts and a viscous drag on every sphere (translation and spin) settle
+  // the bed quickly; only its geometry is kept.
   setup.params.kn = 2.0e4; setup.params.kt = 2.0 / 7.0 * 2.0e4;
   setup.params.gamma_n = 200.0; setup.params.gamma_t = 100.0;
+  setup.viscous_drag = 2.0;
   setup.dt = 2.0e-4;
   PlaneWall floor; floor.params = setup.params;
   setup.walls.push_back(floor);
   HostParticles p = to_particles(bed, spec.density, 0);
   auto engine = make_engine<DefaultSpace>(setup, p);
-  for (int block = 0; block < 200; ++block) {  // at most 40 tau
+  // Poured: kinetic energy per sphere below 1e-3 m g d (r.m.s. speed ~0.05 sqrt(g d)), after at
+  // least 2 tau and at most 8 tau. The bed is then disordered and dense (it only compacts slowly
+  // further); its top band is frozen as it is.
+  for (int block = 0; block < 40; ++block) {
     engine->run(1000);
     const Thermo t = engine->thermo();
-    if (block >= 20 && t.ke_trans / t.n_flowing < 1e-9) break;
+    if (block >= 10 && t.ke_trans / t.n_flowing < 1e-3) break;
   }
   const HostParticles settled = engine->host_state();
   double ztop = -1e300;

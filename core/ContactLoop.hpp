@@ -61,6 +61,7 @@ struct ContactKernel {
   Box box;
   Vec3 gravity;
   double dt;
+  double drag;
 
   void run() {
     Kokkos::Profiling::pushRegion("repose::ContactKernel");
@@ -88,6 +89,10 @@ struct ContactKernel {
     if constexpr (HasWalls)
       for (int w = 0; w < walls.count; ++w) wall(i, w, acc);
     acc.f += p.mass(i) * gravity;
+    if (drag > 0) {
+      acc.f -= (drag * p.mass(i)) * load3(p.v, i);
+      acc.torque -= (drag * 0.4 * p.mass(i) * p.radius(i) * p.radius(i)) * load3(p.omega, i);
+    }
     store3(p.f, i, acc.f);
     store3(p.torque, i, acc.torque);
     const double m = p.mass(i), inertia = 0.4 * m * p.radius(i) * p.radius(i);

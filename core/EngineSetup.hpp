@@ -20,6 +20,9 @@ struct EngineSetup {
   std::vector<PlaneWall> walls;
   double dt = 1.0e-4;
   double skin = 0.1;
+  // Drag -c m v on every flowing sphere and -c I omega on its spin [1/tau]; 0 (the default) for
+  // physics. Only used to settle prepared packings quickly (like LAMMPS fix viscous).
+  double viscous_drag = 0.0;
   int check_every = 100;               // steps between overlap checks (NaN is checked every step)
 };
 

@@ -76,7 +76,7 @@ class SoftSphereEngine final : public Engine {
   }
   void compute_forces() {
     ContactKernel<Space, Law, HasWalls>{p_, list_, stats_, setup_.params, walls_, setup_.box,
-                                        setup_.gravity.vector(), setup_.dt}.run();
+                                        setup_.gravity.vector(), setup_.dt, setup_.viscous_drag}.run();
   }
 
   EngineSetup setup_;

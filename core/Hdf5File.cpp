@@ -1,0 +1,113 @@
+#include "core/Hdf5File.hpp"
+
+#include <stdexcept>
+
+namespace repose {
+
+namespace {
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+}  // namespace
+
+Hdf5File::Hdf5File(const std::string& path) {
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0) throw std::runtime_error(path + ": cannot create HDF5 file");
+}
+
+Hdf5File::~Hdf5File() {
+  try { close(); } catch (...) {}
+}
+
+void Hdf5File::close() {
+  for (auto& [name, id] : series_) H5Dclose(id);
+  series_.clear();
+  if (file_ >= 0) H5Fclose(file_);
+  file_ = -1;
+}
+
+void Hdf5File::flush() { check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush"); }
+
+hid_t Hdf5File::ensure_parent(const std::string& path) {
+  // Creates the intermediate groups of `path`.
+  for (std::size_t slash = path.find('/', 1); slash != std::string::npos; slash = path.find('/', slash + 1)) {
+    const std::string group = path.substr(0, slash);
+    if (H5Lexists(file_, group.c_str(), H5P_DEFAULT) <= 0) {
+      const hid_t g = H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      if (g < 0) throw std::runtime_error("HDF5: cannot create group " + group);
+      H5Gclose(g);
+    }
+  }
+  return file_;
+}
+
+void Hdf5File::append(const std::string& path, double value) {
+  auto it = series_.find(path);
+  if (it == series_.end()) {
+    ensure_parent(path);
+    hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 256;
+    const hid_t space = H5Screate_simple(1, &dims, &maxdims);
+    const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(plist, 1, &chunk);
+    const hid_t d = H5Dcreate2(file_, path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+    H5Pclose(plist);
+    H5Sclose(space);
+    if (d < 0) throw std::runtime_error("HDF5: cannot create dataset " + path);
+    it = series_.emplace(path, d).first;
+    rows_[path] = 0;
+  }
+  hsize_t& n = rows_[path];
+  const hsize_t size = n + 1, start = n, count = 1;
+  check(H5Dset_extent(it->second, &size), "extend " + path);
+  const hid_t fspace = H5Dget_space(it->second);
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr);
+  const hid_t mspace = H5Screate_simple(1, &count, nullptr);
+  check(H5Dwrite(it->second, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, &value), "append to " + path);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  n = size;
+}
+
+template <class T>
+static void write_array(hid_t file, const std::string& path, hid_t type, const std::vector<T>& data,
+                        const std::vector<hsize_t>& shape) {
+  const hid_t space = H5Screate_simple(int(shape.size()), shape.data(), nullptr);
+  const hid_t d = H5Dcreate2(file, path.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error("HDF5: cannot create dataset " + path);
+  check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + path);
+  H5Dclose(d);
+  H5Sclose(space);
+}
+
+void Hdf5File::write(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+  ensure_parent(path);
+  write_array(file_, path, H5T_NATIVE_DOUBLE, data, shape);
+}
+
+void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& data, const std::vector<hsize_t>& shape) {
+  ensure_parent(path);
+  write_array(file_, path, H5T_NATIVE_INT64, data, shape);
+}
+
+void Hdf5File::attribute(const std::string& object, const std::string& name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate_by_name(file_, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw std::runtime_error("HDF5: cannot create attribute " + object + "@" + name);
+  check(H5Awrite(a, type, value.c_str()), "write attribute " + name);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+void Hdf5File::attribute(const std::string& object, const std::string& name, double value) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate_by_name(file_, object.c_str(), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw std::runtime_error("HDF5: cannot create attribute " + object + "@" + name);
+  check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+}  // namespace repose

@@ -1,0 +1,37 @@
+#pragma once
+// A thin RAII layer over the HDF5 C API for Repose's output: growing 1-D time series (a crash
+// loses at most the rows since the last flush), fixed arrays, and string attributes.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace repose {
+
+class Hdf5File {
+ public:
+  explicit Hdf5File(const std::string& path);  // creates (truncates)
+  ~Hdf5File();
+  Hdf5File(const Hdf5File&) = delete;
+  Hdf5File& operator=(const Hdf5File&) = delete;
+
+  // Appends one value to the growing dataset `path` (created on first use, groups included).
+  void append(const std::string& path, double value);
+  // Writes an array with the given shape (row-major).
+  void write(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape);
+  void write(const std::string& path, const std::vector<std::int64_t>& data, const std::vector<hsize_t>& shape);
+  void attribute(const std::string& object, const std::string& name, const std::string& value);
+  void attribute(const std::string& object, const std::string& name, double value);
+  void flush();
+  void close();
+
+ private:
+  hid_t ensure_parent(const std::string& path);
+  hid_t file_ = -1;
+  std::map<std::string, hid_t> series_;
+  std::map<std::string, hsize_t> rows_;
+};
+
+}  // namespace repose

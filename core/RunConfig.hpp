@@ -1,0 +1,39 @@
+#pragma once
+// The run configuration read from TOML (schema: docs/config.md). Every key is validated: a wrong
+// type, an out-of-range value, a missing required key or an unknown key is a ConfigError naming
+// the file, the line and the key, with the allowed values.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/ChuteScene.hpp"
+#include "core/EngineSetup.hpp"
+
+namespace repose {
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct RunConfig {
+  std::string source;         // the file it came from
+  std::string text;           // the effective configuration (after --set), stored in the output
+  std::string scene_kind = "chute";  // "chute" or "lammps_data"
+  std::string data_file;
+  ChuteSpec chute;
+  EngineSetup setup;
+  double restitution = 0;     // > 0: gamma_n derived from it (see docs/physics.md)
+  long steps = 10000;
+  int thermo_every = 1000;
+  std::string output = "repose.h5";
+  std::string backend = "default";
+};
+
+// Reads and validates `path`; each override is "dotted.key=toml-value" (from --set).
+RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from a string (tests, fuzzing); `name` is used in the messages.
+RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides = {});
+// A human-readable list of every parameter in force, defaults included, for the run log.
+std::string describe(const RunConfig& c);
+
+}  // namespace repose

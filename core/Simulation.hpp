@@ -1,0 +1,22 @@
+#pragma once
+// One run from a configuration: build or read the scene, run the engine, log, write the output.
+#include <ostream>
+#include <string>
+
+#include "core/EngineSetup.hpp"
+#include "core/RunConfig.hpp"
+
+namespace repose {
+
+struct RunSummary {
+  Thermo last;
+  int n_particles = 0;
+  double wall_seconds = 0;
+  double particle_steps_per_second = 0;  // flowing particles x steps / wall time of the step loop
+};
+
+// Throws ConfigError, NumericalError or std::runtime_error; the output is only ever renamed into
+// place complete (a failed run leaves OUTPUT.partial, never a truncated OUTPUT).
+RunSummary run_simulation(const RunConfig& config, std::ostream& log);
+
+}  // namespace repose
