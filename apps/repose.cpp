@@ -30,7 +30,7 @@ int run_command(const std::string& config, const std::vector<std::string>& overr
 }
 
 int plot_command(const std::string& output, const std::string& dir) {
-  const std::string cmd = std::string("/usr/bin/env python3 \"") + REPOSE_PLOT_SCRIPT + "\" \"" + output + "\" --out \"" + dir + "\"";
+  const std::string cmd = std::string("\"") + REPOSE_PYTHON + "\" \"" + REPOSE_PLOT_SCRIPT + "\" \"" + output + "\" --out \"" + dir + "\"";
   return std::system(cmd.c_str()) == 0 ? 0 : 1;
 }
 

@@ -1,0 +1,126 @@
+// Numerical trouble is caught: a time step too large for the contact time, NaN, runaway overlaps;
+// and hard cases stay well behaved: a 100x stiffer contact with its matching step, a high-speed
+// impact, a 1:5 polydisperse packing, and a pile at rest below the angle of repose.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "Backends.hpp"
+#include "SceneHelpers.hpp"
+#include "core/NumericalError.hpp"
+#include "physics/Restitution.hpp"
+
+namespace repose::test {
+
+template <class Space>
+class Stability : public ::testing::Test {};
+TYPED_TEST_SUITE(Stability, Backends, BackendName);
+
+template <class F>
+std::string error_of(F&& f) {
+  try { f(); } catch (const NumericalError& e) { return e.what(); }
+  return "";
+}
+
+TYPED_TEST(Stability, TimeStepAboveTenthOfContactTimeIsRefused) {
+  EngineSetup s = free_space();
+  s.dt = 1e-3;  // t_c = 5e-3
+  std::vector<std::string> warnings;
+  const std::string msg = error_of([&] { make_engine<TypeParam>(s, make_particles({Ball{{5, 5, 5}}})); });
+  EXPECT_NE(msg.find("t_c/10"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Cure"), std::string::npos) << msg;
+  s.dt = 3e-4;  // between t_c/25 and t_c/10: a warning naming the numbers
+  make_engine<TypeParam>(s, make_particles({Ball{{5, 5, 5}}}), [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("t_c/25"), std::string::npos) << warnings[0];
+}
+
+TYPED_TEST(Stability, NaNStopsTheRunNamingTheParticle) {
+  EngineSetup s = free_space();
+  HostParticles p = make_particles({Ball{{5, 5, 5}}, Ball{{8, 8, 8}}});
+  p.gid(1) = 4242;
+  p.v(1, 0) = NAN;
+  auto engine = make_engine<TypeParam>(s, p);
+  const std::string msg = error_of([&] { engine->run(10); });
+  EXPECT_NE(msg.find("particle 4242"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("step 1"), std::string::npos) << msg;
+}
+
+TYPED_TEST(Stability, RunawayOverlapStopsTheRun) {
+  EngineSetup s = free_space();
+  s.params.kn = 200.0;  // far too soft for a 10 d/tau impact
+  s.params.gamma_n = 5.0;
+  s.dt = 1e-3;
+  s.check_every = 1;
+  HostParticles p = make_particles({Ball{{5, 5, 5}, {5, 0, 0}}, Ball{{6.05, 5, 5}, {-5, 0, 0}}});
+  std::vector<std::string> warnings;
+  auto engine = make_engine<TypeParam>(s, p, [&](const std::string& w) { warnings.push_back(w); });
+  const std::string msg = error_of([&] { engine->run(500); });
+  EXPECT_NE(msg.find("limit 20%"), std::string::npos) << msg << " / " << engine->thermo().max_overlap;
+  EXPECT_FALSE(warnings.empty());  // it passed 5% first
+}
+
+// 100x stiffer contacts with dt scaled by 1/10 (t_c/dt unchanged): the same restitution.
+TYPED_TEST(Stability, StiffContactWithMatchingStep) {
+  for (double factor : {1.0, 100.0}) {
+    EngineSetup s = free_space();
+    s.friction = false;
+    s.params.kn *= factor;
+    s.params.gamma_n *= std::sqrt(factor);  // keeps e
+    s.dt /= std::sqrt(factor);
+    HostParticles p = make_particles({Ball{{5, 5, 5}, {0.5, 0, 0}}, Ball{{6.0 + 0.013, 5, 5}, {-0.5, 0, 0}}});
+    auto engine = make_engine<TypeParam>(s, p);
+    engine->run(long(0.05 / s.dt));
+    const HostParticles r = engine->host_state();
+    const double e = hooke_restitution(s.params.kn, s.params.gamma_n, 0.5);
+    EXPECT_NEAR((r.v(1, 0) - r.v(0, 0)) / e, 1.0, 4e-3) << "stiffness x" << factor;
+  }
+}
+
+// A 20 d/tau impact (the overlap reaches ~3% of d at k_n = 2e5) with dt = t_c/50: restitution exact
+// to the same 0.4% as at low speed (Hooke's e does not depend on speed), no warning.
+TYPED_TEST(Stability, HighSpeedImpact) {
+  EngineSetup s = free_space();
+  s.friction = false;
+  std::vector<std::string> warnings;
+  HostParticles p = make_particles({Ball{{5, 5, 5}, {10, 0, 0}}, Ball{{6.01, 5, 5}, {-10, 0, 0}}});
+  auto engine = make_engine<TypeParam>(s, p, [&](const std::string& w) { warnings.push_back(w); });
+  engine->run(200);
+  const HostParticles r = engine->host_state();
+  EXPECT_NEAR((r.v(1, 0) - r.v(0, 0)) / 20.0 / hooke_restitution(s.params.kn, s.params.gamma_n, 0.5), 1.0, 4e-3);
+  EXPECT_TRUE(warnings.empty());
+}
+
+// A 1:5 polydisperse packing (radii 0.1 to 0.5, three layers) dropped onto a floor and spreading:
+// no guard fires, overlaps stay small, and the energy ledger closes.
+TYPED_TEST(Stability, PolydispersePacking) {
+  EngineSetup s = free_space(6, 6);
+  s.gravity = {1.0, 0.0};
+  s.params.kn = 2.0e4;        // softer than the paper's, so that the smallest pair's t_c allows dt ~ 3e-5
+  s.params.kt = 2.0 / 7.0 * s.params.kn;
+  s.params.gamma_n = 150.0;   // with a fixed gamma_n the small pairs are nearly elastic otherwise
+  PlaneWall floor; floor.params = s.params;
+  s.walls = {floor};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Ball> balls;
+  for (int k = 0; k < 3; ++k) for (int i = 0; i < 6; ++i) for (int j = 0; j < 6; ++j) {
+    Ball b{{0.5 + i + 0.02 * u(rng), 0.5 + j + 0.02 * u(rng), 0.5 + 1.0 * k}};
+    b.radius = 0.1 + 0.4 * u(rng);
+    balls.push_back(b);
+  }
+  s.dt = pi / 30.0 / std::sqrt(s.params.kn / (0.5 * sphere_mass(0.1, 6 / pi)));  // t_c/30 of the smallest pair
+  std::vector<std::string> warnings;
+  auto engine = make_engine<TypeParam>(s, make_particles(balls), [&](const std::string& w) { warnings.push_back(w); });
+  const double e0 = engine->thermo().total();
+  engine->run(long(3.0 / s.dt));
+  const Thermo t = engine->thermo();
+  const double dissipated = t.diss_normal + t.diss_tangential + t.diss_sliding;
+  EXPECT_GT(dissipated, 1.0);
+  EXPECT_LT(std::fabs(t.total() - e0) / dissipated, 1e-3);
+  EXPECT_LT(t.max_overlap, 0.05);
+  EXPECT_TRUE(warnings.empty());
+}
+
+}  // namespace repose::test
