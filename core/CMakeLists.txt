@@ -2,6 +2,7 @@ add_library(repose_core
   AtomicFile.cpp
   BuildInfo.cpp
   ChuteScene.cpp
+  ConfigReader.cpp
   Hdf5File.cpp
   LammpsData.cpp
   MakeEngine.cpp
@@ -19,6 +20,11 @@ target_compile_definitions(repose_core PUBLIC ${HDF5_C_DEFINITIONS})
 target_compile_features(repose_core PUBLIC cxx_std_17)
 if(REPOSE_FORCE_SERIAL)
   target_compile_definitions(repose_core PUBLIC REPOSE_FORCE_SERIAL)
+endif()
+
+# toml++ does not compile under nvcc: the one file that includes it is host code.
+if(Kokkos_ENABLE_CUDA)
+  set_source_files_properties(ConfigReader.cpp PROPERTIES COMPILE_OPTIONS --host-only)
 endif()
 
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

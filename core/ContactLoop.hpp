@@ -62,6 +62,9 @@ struct ContactKernel {
   Vec3 gravity;
   double dt;
   double drag;
+  // false for the evaluation before the first step: springs are not advanced and no energy is
+  // booked as dissipated (LAMMPS' setup does the same).
+  bool advance = true;
 
   void run() {
     Kokkos::Profiling::pushRegion("repose::ContactKernel");
@@ -95,16 +98,20 @@ struct ContactKernel {
     }
     store3(p.f, i, acc.f);
     store3(p.torque, i, acc.torque);
+    stats.elastic(i, 0) = acc.energy_n;
+    stats.elastic(i, 1) = acc.energy_t;
+    if (advance) book_dissipation(i, acc);
+    for (int d = 0; d < 3; ++d) stats.contacts(i, d) = acc.contacts[d];
+    stats.max_overlap(i) = acc.max_overlap;
+  }
+
+  KOKKOS_INLINE_FUNCTION void book_dissipation(int i, const Accumulator& acc) const {
     const double m = p.mass(i), inertia = 0.4 * m * p.radius(i) * p.radius(i);
     const Vec3 v_full = load3(p.v, i) + (0.5 * dt / m) * acc.f;
     const Vec3 w_full = load3(p.omega, i) + (0.5 * dt / inertia) * acc.torque;
-    stats.elastic(i, 0) = acc.energy_n;
-    stats.elastic(i, 1) = acc.energy_t;
     stats.dissipated(i, 0) -= dot(acc.fd_n, v_full) * dt;
     stats.dissipated(i, 1) -= (dot(acc.fd_t, v_full) + dot(acc.td_t, w_full)) * dt;
     stats.dissipated(i, 2) -= (dot(acc.ft, v_full) + dot(acc.torque, w_full)) * dt;
-    for (int d = 0; d < 3; ++d) stats.contacts(i, d) = acc.contacts[d];
-    stats.max_overlap(i) = acc.max_overlap;
   }
 
   KOKKOS_INLINE_FUNCTION void pair(int i, int k, Accumulator& acc) const {
@@ -130,7 +137,7 @@ struct ContactKernel {
     if constexpr (Law::needs_rotation) g.wr = g.rinv * (ra * load3(p.omega, a) + rb * load3(p.omega, b));
     Vec3 s;
     if constexpr (Law::has_history) s = load_spring(list.shear, i, k);
-    const ContactForce c = Law::evaluate(params, dt, g, s);
+    const ContactForce c = Law::evaluate(params, dt, g, s, advance);
     if constexpr (Law::has_history) store_spring(list.shear, i, k, s);
     const Vec3 tor = g.rinv * cross(del, c.ft);
     const Vec3 tor_d = g.rinv * cross(del, c.fd_t);
@@ -166,7 +173,7 @@ struct ContactKernel {
     if constexpr (Law::needs_rotation) g.wr = (ri * g.rinv) * load3(p.omega, i);
     Vec3 s;
     if constexpr (Law::has_history) s = load_spring(stats.wall_shear, i, w);
-    const ContactForce c = Law::evaluate(pw.params, dt, g, s);
+    const ContactForce c = Law::evaluate(pw.params, dt, g, s, advance);
     if constexpr (Law::has_history) store_spring(stats.wall_shear, i, w, s);
     acc.f += c.f;
     acc.ft += c.ft;

@@ -7,13 +7,10 @@
 #include <vector>
 
 #include "core/ChuteScene.hpp"
+#include "core/ConfigReader.hpp"
 #include "core/EngineSetup.hpp"
 
 namespace repose {
-
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct RunConfig {
   std::string source;         // the file it came from

@@ -30,7 +30,7 @@ class SoftSphereEngine final : public Engine {
     for (int w = 0; w < walls_.count; ++w) walls_.wall[w] = setup.walls[w];
     check_time_step(setup, host, warn);
     rebuild();
-    compute_forces();
+    compute_forces(false);
   }
 
   void run(long steps) override {
@@ -74,9 +74,9 @@ class SoftSphereEngine final : public Engine {
     wrap_periodic(p_, setup_.box);
     list_.build(p_, setup_.box);
   }
-  void compute_forces() {
-    ContactKernel<Space, Law, HasWalls>{p_, list_, stats_, setup_.params, walls_, setup_.box,
-                                        setup_.gravity.vector(), setup_.dt, setup_.viscous_drag}.run();
+  void compute_forces(bool advance = true) {
+    ContactKernel<Space, Law, HasWalls>{p_,    list_, stats_, setup_.params, walls_, setup_.box, setup_.gravity.vector(),
+                                        setup_.dt, setup_.viscous_drag, advance}.run();
   }
 
   EngineSetup setup_;

@@ -19,9 +19,13 @@ double sum_flowing(const Particles<Space>& p, F term) {
 template <class Space>
 Thermo measure_thermo(const Particles<Space>& p, const ContactStats<Space>& st, const EngineSetup& setup, long step) {
   Kokkos::Profiling::pushRegion("repose::thermo");
-  const auto v = p.v, w = p.omega, x = p.x, m = p.mass, r = p.radius;
+  // One declaration each: every auto in a declaration must deduce the same type (nvcc insists).
+  const auto v = p.v, w = p.omega, x = p.x;
+  const auto m = p.mass, r = p.radius;
   const auto image = p.image;
-  const auto elastic = st.elastic, diss = st.dissipated, max_overlap = st.max_overlap;
+  const auto elastic = st.elastic;
+  const auto diss = st.dissipated;
+  const auto max_overlap = st.max_overlap;
   const auto contacts = st.contacts;
   const Vec3 g = setup.gravity.vector();
   const double lx = setup.box.length(0), ly = setup.box.length(1);

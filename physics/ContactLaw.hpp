@@ -18,10 +18,12 @@ struct ContactLaw {
   static constexpr bool has_history = Tangential::has_history;
   static constexpr bool needs_rotation = Tangential::has_history;
 
-  // Evaluates the contact of i with its partner; `shear` is the pair's tangential spring, updated.
+  // Evaluates the contact of i with its partner; `shear` is the pair's tangential spring, advanced
+  // by one step when `update` (false only for the force evaluation before the first step).
   // The arithmetic is LAMMPS' (pair_gran_hooke_history.cpp) so that the two codes agree to round-off.
   KOKKOS_INLINE_FUNCTION static ContactForce evaluate(const ContactParams& p, double dt,
-                                                      const ContactGeometry& g, Vec3& shear) {
+                                                      const ContactGeometry& g, Vec3& shear,
+                                                      bool update = true) {
     ContactForce out;
     const double rsqinv = g.rinv * g.rinv;
     const double vnnr = dot(g.vr, g.del);
@@ -36,7 +38,7 @@ struct ContactLaw {
     if constexpr (Tangential::has_history) {
       const Vec3 vt = g.vr - vn;
       const Vec3 vtr = vt + cross(g.del, g.wr);  // contact-point velocity, rotation included
-      Tangential::apply(p, dt, scale, g, vtr, shear, out);
+      Tangential::apply(p, dt, scale, g, vtr, shear, update, out);
     }
     return out;
   }

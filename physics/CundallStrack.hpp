@@ -12,16 +12,17 @@ struct CundallStrack {
   static constexpr bool has_history = true;
 
   // scale: the normal model's factor (sqrt(delta R) for Hertz, 1 for Hooke); vtr: relative
-  // tangential velocity at the contact point; shear: the pair's stored displacement, updated here.
+  // tangential velocity at the contact point; shear: the pair's stored displacement, updated here
+  // unless `update` is false (the force evaluation before the first step, as LAMMPS' setup).
   KOKKOS_INLINE_FUNCTION static void apply(const ContactParams& p, double dt, double scale,
                                            const ContactGeometry& g, const Vec3& vtr, Vec3& shear,
-                                           ContactForce& out) {
+                                           bool update, ContactForce& out) {
     const double kt = p.kt * scale, damp = g.meff * p.gamma_t * scale;
-    shear += dt * vtr;
+    if (update) shear += dt * vtr;
     const double shrmag2 = norm2(shear);
     // Rotate the spring back into the tangent plane (remove its normal component).
     const double rsht = dot(shear, g.del) * g.rinv * g.rinv;
-    shear -= rsht * g.del;
+    if (update) shear -= rsht * g.del;
     Vec3 fs = -(kt * shear + damp * vtr);
     const double fsmag = std::sqrt(norm2(fs));
     const double fcap = p.mu * std::fabs(out.fn);

@@ -10,7 +10,7 @@ struct Frictionless {
   static constexpr bool has_history = false;
   KOKKOS_INLINE_FUNCTION static void apply(const ContactParams&, double /*dt*/, double /*scale*/,
                                            const ContactGeometry&, const Vec3& /*vtr*/, Vec3& /*shear*/,
-                                           ContactForce& /*out*/) {}
+                                           bool /*update*/, ContactForce& /*out*/) {}
 };
 
 }  // namespace repose

@@ -35,7 +35,6 @@ inline HostParticles random_cloud(int n, double lx, double ly, double lz, unsign
   return p;
 }
 
-using Engine_t = SoftSphereEngine<Kokkos::DefaultHostExecutionSpace, HookeHistory, false>;
 
 template <class Space>
 std::set<std::pair<int, int>> brute_force_pairs(const HostParticles& p, const Box& box, double skin) {
@@ -87,6 +86,19 @@ TYPED_TEST(Neighbors, RebuildsOnlyWhenHalfTheSkinIsUsed) {
   EXPECT_EQ(engine->neighbor_builds(), initial + 1);
 }
 
+// Writes key(gid_i, gid_j) into the first component of every spring (a free function: CUDA
+// lambdas cannot live in a test body).
+template <class Space>
+void fill_spring_keys(const NeighborList<Space>& list, const Particles<Space>& dev) {
+  const auto gid = dev.gid;
+  const auto nl = list.neigh;
+  const auto cnt = list.count;
+  const auto sh = list.shear;
+  Kokkos::parallel_for(Kokkos::RangePolicy<Space>(0, dev.n), KOKKOS_LAMBDA(int i) {
+    for (int k = 0; k < cnt(i); ++k) sh(i, k, 0) = double(gid(i) * 100003 + gid(nl(i, k)));
+  });
+}
+
 // History follows the pair, not the slot: fill every spring with a value derived from the two gids,
 // move the particles, rebuild (rows change), and check each spring still holds its pair's value.
 TYPED_TEST(Neighbors, HistoryIsKeyedByGlobalIds) {
@@ -97,15 +109,7 @@ TYPED_TEST(Neighbors, HistoryIsKeyedByGlobalIds) {
   SoftSphereEngine<TypeParam, HookeHistory, false> engine(s, p, {});
   auto& list = engine.neighbor_list();
   auto& dev = engine.particles();
-  const auto gid = dev.gid;
-  auto key = KOKKOS_LAMBDA(std::int64_t a, std::int64_t b) { return double(a * 100003 + b); };
-  auto fill_keys = [&]() {
-    const auto nl = list.neigh; const auto cnt = list.count; const auto sh = list.shear;
-    Kokkos::parallel_for(Kokkos::RangePolicy<TypeParam>(0, dev.n), KOKKOS_LAMBDA(int i) {
-      for (int k = 0; k < cnt(i); ++k) sh(i, k, 0) = key(gid(i), gid(nl(i, k)));
-    });
-  };
-  fill_keys();
+  fill_spring_keys(list, dev);
   const int before_pairs = int(list.count.extent(0));
   // Shift everything by a random small amount so that pairs enter and leave the list.
   auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), dev.x);

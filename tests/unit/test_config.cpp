@@ -1,0 +1,96 @@
+// Bad input gets a clear error naming the file, the line and the key; good input gives the
+// documented defaults; overrides from --set apply; LAMMPS data files round-trip.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "core/LammpsData.hpp"
+#include "core/RunConfig.hpp"
+#include "physics/Restitution.hpp"
+
+namespace repose::test {
+
+std::string error_of(const std::string& text, const std::vector<std::string>& ov = {}) {
+  try {
+    parse_config(text, "bad.toml", ov);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreThePapersModel) {
+  const RunConfig c = parse_config("", "empty.toml");
+  EXPECT_EQ(c.setup.normal_model, "hooke");
+  EXPECT_TRUE(c.setup.friction);
+  EXPECT_EQ(c.setup.params.kn, 2e5);
+  EXPECT_DOUBLE_EQ(c.setup.params.kt, 2.0 / 7.0 * 2e5);
+  EXPECT_EQ(c.setup.params.gamma_n, 50.0);
+  EXPECT_EQ(c.setup.params.gamma_t, 25.0);
+  EXPECT_EQ(c.setup.params.mu, 0.5);
+  EXPECT_FALSE(c.setup.params.limit_damping);
+  EXPECT_EQ(c.setup.dt, 1e-4);
+  EXPECT_NE(describe(c).find("gamma_t = 25 (= gamma_n/2, LAMMPS' default)"), std::string::npos) << describe(c);
+}
+
+TEST(Config, ErrorsNameFileLineAndKey) {
+  EXPECT_EQ(error_of("[contact]\nmu = \"high\"\n"), "bad.toml:2: key 'contact.mu' must be a number");
+  EXPECT_EQ(error_of("[contact]\n\nkn = -5.0\n"), "bad.toml:3: key 'contact.kn' is -5, allowed range [1e-12, 1e+30]");
+  EXPECT_NE(error_of("[contact]\nkx = 1.0\n").find("bad.toml:2: key 'contact.kx' is not a known key (allowed:"), std::string::npos);
+  EXPECT_NE(error_of("[contact]\nmodel = \"jkr\"\n").find("bad.toml:2: key 'contact.model' is 'jkr', allowed: hooke, hertz"), std::string::npos);
+  EXPECT_NE(error_of("[scene]\nkind = \"lammps_data\"\n").find("key 'scene.data_file' is required"), std::string::npos);
+  EXPECT_NE(error_of("[contacts]\nmu = 0.1\n").find("bad.toml:1: 'contacts' is not a known section"), std::string::npos);
+  EXPECT_NE(error_of("[run]\nsteps = 1.5\n").find("key 'run.steps' must be an integer"), std::string::npos);
+  EXPECT_NE(error_of("[run\nsteps = 1\n").find("bad.toml:1:"), std::string::npos);
+  EXPECT_NE(error_of("", {"contact.mu=abc"}).find("key 'contact.mu' must be a number"), std::string::npos);
+}
+
+TEST(Config, OverridesAndRestitution) {
+  const RunConfig c = parse_config("[contact]\nmu = 0.5\n", "x.toml", {"contact.mu=0.3", "gravity.theta=21.5"});
+  EXPECT_EQ(c.setup.params.mu, 0.3);
+  EXPECT_EQ(c.setup.gravity.theta_deg, 21.5);
+  // gamma_n from e: the closed form must give back e for the two-sphere m_eff.
+  const RunConfig r = parse_config("[contact]\nrestitution = 0.7\n", "e.toml");
+  EXPECT_NEAR(hooke_restitution(r.setup.params.kn, r.setup.params.gamma_n, 0.5), 0.7, 1e-12);
+  EXPECT_NE(error_of("[contact]\nrestitution = 0.7\ngamma_n = 3.0\n").find("exclusive"), std::string::npos);
+}
+
+TEST(LammpsData, RoundTripsAndRejectsBadFiles) {
+  Scene s;
+  s.box.hi[0] = 7; s.box.hi[1] = 5;
+  s.particles = HostParticles(3);
+  for (int i = 0; i < 3; ++i) {
+    for (int d = 0; d < 3; ++d) { s.particles.x(i, d) = 0.1 + i + 0.3 * d; s.particles.v(i, d) = 0.01 * (i - d); s.particles.omega(i, d) = 0.5 * d; }
+    s.particles.radius(i) = 0.5 + 0.1 * i;
+    s.particles.mass(i) = sphere_mass(s.particles.radius(i), 1.9);
+    s.particles.gid(i) = 10 + i;
+    s.particles.flag(i) = i == 0 ? Frozen : Flowing;
+  }
+  const std::string path = testing::TempDir() + "/roundtrip.data";
+  write_lammps_data(path, s, -1, 10);
+  const Scene r = read_lammps_data(path);
+  ASSERT_EQ(r.particles.n, 3);
+  EXPECT_EQ(r.n_base, 1);
+  EXPECT_EQ(r.box.hi[0], 7.0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.particles.gid(i), s.particles.gid(i));
+    EXPECT_EQ(r.particles.flag(i), s.particles.flag(i));
+    EXPECT_EQ(r.particles.radius(i), s.particles.radius(i));
+    EXPECT_NEAR(r.particles.mass(i) / s.particles.mass(i), 1.0, 1e-15);
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(r.particles.x(i, d), s.particles.x(i, d));
+      EXPECT_EQ(r.particles.v(i, d), s.particles.v(i, d));
+      EXPECT_EQ(r.particles.omega(i, d), s.particles.omega(i, d));
+    }
+  }
+  std::ofstream(path) << "title\n\n2 atoms\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n1 1 1.0 1.9 0 0 0\n1 1 1.0 1.9 0 0 0\n";
+  try {
+    read_lammps_data(path);
+    ADD_FAILURE() << "duplicate id accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("roundtrip.data:11: duplicate atom id 1"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace repose::test
