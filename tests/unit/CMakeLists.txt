@@ -6,7 +6,6 @@ function(repose_unit_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS unit)
 endfunction()
 
-find_package(GTest REQUIRED)
 repose_unit_test(test_impacts)
 repose_unit_test(test_neighbors)
 repose_unit_test(test_determinism)
