@@ -1,1 +1,9 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_kernels bench_kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE repose_core benchmark::benchmark)
 
+find_program(REPOSE_LAMMPS_EXECUTABLE NAMES lmp lmp_serial lmp_mpi)
+add_executable(bench_chute bench_chute.cpp)
+target_link_libraries(bench_chute PRIVATE repose_core)
+target_compile_definitions(bench_chute PRIVATE REPOSE_LAMMPS="${REPOSE_LAMMPS_EXECUTABLE}"
+                           REPOSE_LAMMPS_INPUT="${PROJECT_SOURCE_DIR}/tests/lammps/chute.in")

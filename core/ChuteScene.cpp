@@ -57,6 +57,14 @@ std::vector<Sphere> lattice_fill(int n, double lx, double ly, double z0, double 
 
 }  // namespace
 
+std::vector<PlaneWall> Scene::walls(const ContactParams& params) const {
+  if (!has_floor) return {};
+  PlaneWall w;
+  w.point = {0, 0, floor_z};
+  w.params = params;
+  return {w};
+}
+
 Scene build_chute_base(const ChuteSpec& spec, const std::function<void(const std::string&)>& log) {
   const double rb = 0.25 * (spec.radius_min + spec.radius_max) * 2.0 * spec.base_ratio;
   const int tx = int(std::ceil(spec.lx / 20.0 - 1e-9)), ty = int(std::ceil(spec.ly / 10.0 - 1e-9));
@@ -112,6 +120,8 @@ Scene build_chute_base(const ChuteSpec& spec, const std::function<void(const std
   scene.particles = to_particles(base, spec.density, 0);
   scene.n_base = int(base.size());
   scene.base_top = 0.0;
+  scene.has_floor = spec.floor;
+  scene.floor_z = -spec.base_band * rb - rb;  // a base-sphere radius below the lowest kept centre
   if (log)
     log("chute base: " + std::to_string(scene.n_base) + " frozen spheres of diameter " + std::to_string(2 * rb) +
         ", cut from a poured bed of " + std::to_string(n_bed) + " (patch " + std::to_string(px) + " x " +

@@ -3,17 +3,21 @@
 // and N flowing spheres filled above it on a jittered lattice, without overlaps, then let go.
 // Reproducible from the seed (the engine is deterministic for any thread count).
 //
-// How the base is built (docs/physics.md has the whole recipe): a bed about 5 base diameters deep
+// How the base is built (docs/physics.md has the whole recipe): a bed about 4 base diameters deep
 // is poured under vertical gravity onto a flat wall in a periodic patch of at most 20 x 10 and
 // settled with the paper's friction; the frozen base keeps the spheres whose centres lie within a
 // band of 2.4 base radii below the highest centre (MercuryDPM's ChuteBottom recipe). Larger boxes
 // tile the patch (an integer number of times in x and y), so the large scene costs what the small does.
+// A flat backstop wall sits at the bottom of the band (ChuteSpec::floor).
 #include <cstdint>
 #include <functional>
 #include <string>
 
+#include <vector>
+
 #include "core/Box.hpp"
 #include "core/Particles.hpp"
+#include "physics/PlaneWall.hpp"
 
 namespace repose {
 
@@ -26,6 +30,9 @@ struct ChuteSpec {
   double base_band = 2.4;    // kept band below the top of the poured bed, in base radii
   double fill_spacing = 1.05; // lattice spacing of the initial fill, in largest diameters
   double initial_speed = 0.1; // random initial velocity components in [-s, s]
+  // A flat wall (the flowing contact law) at the bottom of the base band, so that a sphere that
+  // finds a hole in the one-layer base stops there instead of falling forever.
+  bool floor = true;
   std::uint64_t seed = 1;
 };
 
@@ -34,6 +41,11 @@ struct Scene {
   HostParticles particles;
   int n_base = 0;
   double base_top = 0;  // highest base centre
+  bool has_floor = false;
+  double floor_z = 0;   // height of the backstop wall, when has_floor
+
+  // The floor as a wall for an EngineSetup (none when !has_floor).
+  std::vector<PlaneWall> walls(const ContactParams& params) const;
 };
 
 // Builds the base alone (frozen spheres, gids 0 .. n_base-1).

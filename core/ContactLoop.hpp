@@ -105,7 +105,7 @@ struct ContactKernel {
     stats.max_overlap(i) = acc.max_overlap;
   }
 
-  KOKKOS_INLINE_FUNCTION void book_dissipation(int i, const Accumulator& acc) const {
+  KOKKOS_FORCEINLINE_FUNCTION void book_dissipation(int i, const Accumulator& acc) const {
     const double m = p.mass(i), inertia = 0.4 * m * p.radius(i) * p.radius(i);
     const Vec3 v_full = load3(p.v, i) + (0.5 * dt / m) * acc.f;
     const Vec3 w_full = load3(p.omega, i) + (0.5 * dt / inertia) * acc.torque;
@@ -114,7 +114,7 @@ struct ContactKernel {
     stats.dissipated(i, 2) -= (dot(acc.ft, v_full) + dot(acc.torque, w_full)) * dt;
   }
 
-  KOKKOS_INLINE_FUNCTION void pair(int i, int k, Accumulator& acc) const {
+  KOKKOS_FORCEINLINE_FUNCTION void pair(int i, int k, Accumulator& acc) const {
     const int j = list.neigh(i, k);
     const bool i_first = p.gid(i) < p.gid(j);
     const int a = i_first ? i : j, b = i_first ? j : i;
@@ -154,7 +154,7 @@ struct ContactKernel {
     if (ratio > acc.max_overlap) acc.max_overlap = ratio;
   }
 
-  KOKKOS_INLINE_FUNCTION void wall(int i, int w, Accumulator& acc) const {
+  KOKKOS_FORCEINLINE_FUNCTION void wall(int i, int w, Accumulator& acc) const {
     const PlaneWall& pw = walls.wall[w];
     const Vec3 xi = load3(p.x, i);
     const double dist = dot(xi - pw.point, pw.normal), ri = p.radius(i);

@@ -43,24 +43,34 @@ struct NeighborList {
                                  std::string(1, "xy"[d]) + " is below twice the interaction range " + std::to_string(cutoff) +
                                  "; enlarge the box or reduce the skin");
     }
-    View<int*> cell_start, cell_members;
     double zlo = 0;
-    bin(p, box, zlo, cell_start, cell_members);
-    View<std::int64_t**> old_partner = partner;
-    View<double** [3]> old_shear = shear;
-    View<int*> old_count = count;
-    count = View<int*>("count", p.n);
+    bin(p, box, zlo);
+    // The previous rows become the spare set, whose springs carry_history() reads.
+    const bool have_old = builds > 0 && with_history;
+    std::swap(count, old_count_);
+    std::swap(partner, old_partner_);
+    std::swap(shear, old_shear_);
+    ensure(count, "count", p.n);
     int needed = 0;
     do {
       if (needed > max_neighbors) max_neighbors = needed + needed / 4 + 4;
-      neigh = View<int**>("neigh", p.n, max_neighbors);
-      needed = fill(p, box, zlo, cell_start, cell_members);
+      ensure(neigh, "neigh", p.n, max_neighbors);
+      needed = fill(p, box, zlo);
     } while (needed > max_neighbors);
     sort_rows(p);
-    if (with_history) carry_history(p, old_count, old_partner, old_shear);
+    if (with_history) carry_history(p, have_old);
     Kokkos::deep_copy(p.x_build, p.x);
     ++builds;
     Kokkos::Profiling::popRegion();
+  }
+
+  // Buffers are reused from build to build and only reallocated, uninitialised, when they must grow:
+  // every entry that is read is written first.
+  template <class V>
+  static void ensure(V& v, const char* label, std::size_t n0, std::size_t n1 = 0) {
+    if (v.extent(0) == n0 && (n1 == 0 || v.extent(1) == n1)) return;
+    if (n1 == 0) v = V(Kokkos::view_alloc(std::string(label), Kokkos::WithoutInitializing), n0);
+    else v = V(Kokkos::view_alloc(std::string(label), Kokkos::WithoutInitializing), n0, n1);
   }
 
   static double max_radius(const Particles<Space>& p) {
@@ -72,7 +82,7 @@ struct NeighborList {
   }
 
   // Counting sort of particles into cells (x, y periodic; z from the lowest particle up).
-  void bin(const Particles<Space>& p, const Box& box, double& zlo, View<int*>& start, View<int*>& members) {
+  void bin(const Particles<Space>& p, const Box& box, double& zlo) {
     auto x = p.x;
     double zmin = 0, zmax = 0;
     Kokkos::parallel_reduce("repose::zmin", Kokkos::RangePolicy<Space>(0, p.n),
@@ -87,7 +97,15 @@ struct NeighborList {
     const int nx = ncell[0], ny = ncell[1], nz = ncell[2], ncells = nx * ny * nz;
     const double sx = box.length(0) / nx, sy = box.length(1) / ny, sz = cutoff;
     const double lox = box.lo[0], loy = box.lo[1];
-    View<int*> cell_of("cell_of", p.n), fill_count("cell_count", ncells + 1);
+    ensure(cell_of_, "cell_of", p.n);
+    if (cell_count_.extent(0) < std::size_t(ncells + 1)) cell_count_ = View<int*>("cell_count", ncells + 1);
+    Kokkos::deep_copy(cell_count_, 0);
+    ensure(cell_start_, "cell_start", ncells + 1);
+    ensure(cell_members_, "cell_members", p.n);
+    const auto cell_of = cell_of_;
+    const auto fill_count = cell_count_;
+    const auto start = cell_start_;
+    const auto members = cell_members_;
     Kokkos::parallel_for("repose::bin_count", Kokkos::RangePolicy<Space>(0, p.n), KOKKOS_LAMBDA(int i) {
       const int cx = kmin(nx - 1, kmax(0, int((x(i, 0) - lox) / sx)));
       const int cy = kmin(ny - 1, kmax(0, int((x(i, 1) - loy) / sy)));
@@ -96,14 +114,12 @@ struct NeighborList {
       cell_of(i) = c;
       Kokkos::atomic_increment(&fill_count(c));
     });
-    start = View<int*>("cell_start", ncells + 1);
     Kokkos::parallel_scan("repose::bin_offsets", Kokkos::RangePolicy<Space>(0, ncells + 1),
         KOKKOS_LAMBDA(int c, int& sum, bool final) {
           if (final) start(c) = sum;
           sum += fill_count(c);
         });
     Kokkos::deep_copy(fill_count, 0);
-    members = View<int*>("cell_members", p.n);
     Kokkos::parallel_for("repose::bin_fill", Kokkos::RangePolicy<Space>(0, p.n), KOKKOS_LAMBDA(int i) {
       const int c = cell_of(i);
       members(start(c) + Kokkos::atomic_fetch_add(&fill_count(c), 1)) = i;  // order fixed later by sort_rows
@@ -112,13 +128,15 @@ struct NeighborList {
 
   // Finds the neighbours of every flowing particle; returns the longest row (which may exceed
   // max_neighbors, in which case the caller grows the list and calls again).
-  int fill(const Particles<Space>& p, const Box& box, double zlo, View<int*> start, View<int*> members) {
+  int fill(const Particles<Space>& p, const Box& box, double zlo) {
+    const auto start = cell_start_;
+    const auto members = cell_members_;
     auto x = p.x; auto radius = p.radius; auto flag = p.flag;
     auto nl = neigh; auto cnt = count;
     const int nx = ncell[0], ny = ncell[1], nz = ncell[2], maxn = max_neighbors;
     const double sx = box.length(0) / nx, sy = box.length(1) / ny, sz = cutoff, sk = skin;
     const double lox = box.lo[0], loy = box.lo[1];
-    const Box b = box;
+    const Box b_ = box;
     int longest = 0;
     Kokkos::parallel_reduce("repose::neighbor_fill", Kokkos::RangePolicy<Space>(0, p.n),
         KOKKOS_LAMBDA(int i, int& lmax) {
@@ -128,25 +146,30 @@ struct NeighborList {
             const int cx = kmin(nx - 1, kmax(0, int((xi.x - lox) / sx)));
             const int cy = kmin(ny - 1, kmax(0, int((xi.y - loy) / sy)));
             const int cz = kmin(nz - 1, kmax(0, int((xi.z - zlo) / sz)));
-            // With fewer than 3 cells in a periodic direction, visit each cell once.
-            const int x0 = nx < 3 ? 0 : cx - 1, x1 = nx < 3 ? nx - 1 : cx + 1;
-            const int y0 = ny < 3 ? 0 : cy - 1, y1 = ny < 3 ? ny - 1 : cy + 1;
+            // The neighbouring cells, wrapped once here (no modulo in the loops); with fewer than 3
+            // cells in a periodic direction each cell is visited once.
+            int xs[3], ys[3];
+            const int mx = nx < 3 ? nx : 3, my = ny < 3 ? ny : 3;
+            for (int a = 0; a < mx; ++a) xs[a] = nx < 3 ? a : (cx + a - 1 + nx) % nx;
+            for (int a = 0; a < my; ++a) ys[a] = ny < 3 ? a : (cy + a - 1 + ny) % ny;
+            const double ri = radius(i) + sk;
             for (int kz = kmax(0, cz - 1); kz <= kmin(nz - 1, cz + 1); ++kz)
-              for (int ky = y0; ky <= y1; ++ky)
-                for (int kx = x0; kx <= x1; ++kx) {
-                  const int cell = (kz * ny + (ky + ny) % ny) * nx + (kx + nx) % nx;
+              for (int b = 0; b < my; ++b) {
+                const int row = (kz * ny + ys[b]) * nx;
+                for (int a = 0; a < mx; ++a) {
+                  const int cell = row + xs[a];
                   for (int m = start(cell); m < start(cell + 1); ++m) {
                     const int j = members(m);
-                    if (j == i) continue;
                     Vec3 d = xi - load3(x, j);
-                    b.minimum_image(d);
-                    const double rc = radius(i) + radius(j) + sk;
-                    if (norm2(d) < rc * rc) {
+                    b_.minimum_image(d);
+                    const double rc = ri + radius(j);
+                    if (norm2(d) < rc * rc && j != i) {
                       if (c < maxn) nl(i, c) = j;
                       ++c;
                     }
                   }
                 }
+              }
           }
           cnt(i) = c;
           if (c > lmax) lmax = c;
@@ -171,11 +194,12 @@ struct NeighborList {
 
   // New history rows: each pair keeps its spring if it was in the previous list (merge of two
   // gid-sorted rows), otherwise starts at zero.
-  void carry_history(const Particles<Space>& p, View<int*> old_count, View<std::int64_t**> old_partner,
-                     View<double** [3]> old_shear) {
-    partner = View<std::int64_t**>("partner", p.n, max_neighbors);
-    shear = View<double** [3]>("shear", p.n, max_neighbors);
-    const bool have_old = old_count.extent(0) == std::size_t(p.n);
+  void carry_history(const Particles<Space>& p, bool have_old) {
+    ensure(partner, "partner", p.n, max_neighbors);
+    ensure(shear, "shear", p.n, max_neighbors);
+    const auto old_count = old_count_;
+    const auto old_partner = old_partner_;
+    const auto old_shear = old_shear_;
     auto nl = neigh; auto cnt = count; auto gid = p.gid; auto part = partner; auto sh = shear;
     Kokkos::parallel_for("repose::history_carry", Kokkos::RangePolicy<Space>(0, p.n), KOKKOS_LAMBDA(int i) {
       int o = 0;
@@ -190,11 +214,18 @@ struct NeighborList {
     });
   }
 
-  // Memory held by the list and its history.
+  // Memory held by the list, its history and the spare set.
   std::size_t bytes() const {
-    return neigh.span() * sizeof(int) + partner.span() * sizeof(std::int64_t) +
-           shear.span() * sizeof(double) + count.span() * sizeof(int);
+    return neigh.span() * sizeof(int) + (partner.span() + old_partner_.span()) * sizeof(std::int64_t) +
+           (shear.span() + old_shear_.span()) * sizeof(double) + (count.span() + old_count_.span()) * sizeof(int) +
+           (cell_of_.span() + cell_count_.span() + cell_start_.span() + cell_members_.span()) * sizeof(int);
   }
+
+ private:
+  View<int*> old_count_;
+  View<std::int64_t**> old_partner_;
+  View<double** [3]> old_shear_;
+  View<int*> cell_of_, cell_count_, cell_start_, cell_members_;
 };
 
 }  // namespace repose

@@ -38,8 +38,11 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ts.get("initial_speed", c.chute.initial_speed, 0, 1e3);
   ts.get("seed", c.chute.seed, 0, 9.2e18);
   ts.get("data_file", c.data_file);
+  ts.get("floor", c.chute.floor);
+  ts.get("floor_z", c.floor_z);
   if (c.chute.radius_max < c.chute.radius_min) ts.fail("radius_max", "must be >= radius_min");
   if (c.scene_kind == "lammps_data") ts.require("data_file");
+  if (c.scene_kind == "chute" && !std::isnan(c.floor_z)) ts.fail("floor_z", "is only for kind = 'lammps_data' (a chute places its floor itself)");
   ts.reject_unknown();
 
   EngineSetup& s = c.setup;
@@ -105,9 +108,11 @@ std::string describe(const RunConfig& c) {
     o << ", Lx = " << c.chute.lx << ", Ly = " << c.chute.ly << ", N flowing = " << c.chute.n_flowing
       << ", radii [" << c.chute.radius_min << ", " << c.chute.radius_max << "], seed " << c.chute.seed
       << "\n  base: frozen spheres (diameter ratio " << c.chute.base_ratio << ") cut as a " << c.chute.base_band
-      << "-radius band below the top of a poured, settled bed (docs/physics.md)";
+      << "-radius band below the top of a poured, settled bed (docs/physics.md)"
+      << (c.chute.floor ? "; a flat backstop wall under the band" : "; no backstop wall");
   else
-    o << " from " << c.data_file << " (type 1 flowing, 2 frozen; shear history starts at zero)";
+    o << " from " << c.data_file << " (type 1 flowing, 2 frozen; shear history starts at zero)"
+      << (std::isnan(c.floor_z) ? "; no floor wall" : "; floor wall at z = " + std::to_string(c.floor_z));
   o << "\ncontact: " << s.normal_model << (s.friction ? " with Cundall-Strack friction" : ", frictionless")
     << "\n  kn = " << p.kn << ", kt = " << p.kt << ", gamma_n = " << p.gamma_n << (c.restitution > 0 ? " (from e)" : "")
     << ", gamma_t = " << p.gamma_t << (p.gamma_t == 0.5 * p.gamma_n ? " (= gamma_n/2, LAMMPS' default)" : "")

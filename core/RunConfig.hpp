@@ -2,6 +2,7 @@
 // The run configuration read from TOML (schema: docs/config.md). Every key is validated: a wrong
 // type, an out-of-range value, a missing required key or an unknown key is a ConfigError naming
 // the file, the line and the key, with the allowed values.
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@ struct RunConfig {
   std::string text;           // the effective configuration (after --set), stored in the output
   std::string scene_kind = "chute";  // "chute" or "lammps_data"
   std::string data_file;
+  double floor_z = std::numeric_limits<double>::quiet_NaN();  // lammps_data: a floor wall here, if set
   ChuteSpec chute;
   EngineSetup setup;
   double restitution = 0;     // > 0: gamma_n derived from it (see docs/physics.md)

@@ -23,6 +23,8 @@ namespace {
 Scene make_scene(const RunConfig& c, std::ostream& log) {
   if (c.scene_kind == "lammps_data") {
     Scene s = read_lammps_data(c.data_file);
+    s.has_floor = !std::isnan(c.floor_z);
+    s.floor_z = c.floor_z;
     log << "scene: " << s.particles.n << " spheres (" << s.n_base << " frozen) from " << c.data_file << "\n";
     return s;
   }
@@ -98,6 +100,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log) {
   const Scene scene = make_scene(c, log);
   EngineSetup setup = c.setup;
   setup.box = scene.box;
+  setup.walls = scene.walls(setup.params);
   auto engine = make_engine_for(c, setup, scene.particles, log);
   log << "engine: " << engine->description() << ", " << scene.particles.n << " particles\n";
 

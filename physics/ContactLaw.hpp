@@ -21,7 +21,7 @@ struct ContactLaw {
   // Evaluates the contact of i with its partner; `shear` is the pair's tangential spring, advanced
   // by one step when `update` (false only for the force evaluation before the first step).
   // The arithmetic is LAMMPS' (pair_gran_hooke_history.cpp) so that the two codes agree to round-off.
-  KOKKOS_INLINE_FUNCTION static ContactForce evaluate(const ContactParams& p, double dt,
+  KOKKOS_FORCEINLINE_FUNCTION static ContactForce evaluate(const ContactParams& p, double dt,
                                                       const ContactGeometry& g, Vec3& shear,
                                                       bool update = true) {
     ContactForce out;

@@ -14,7 +14,7 @@ struct CundallStrack {
   // scale: the normal model's factor (sqrt(delta R) for Hertz, 1 for Hooke); vtr: relative
   // tangential velocity at the contact point; shear: the pair's stored displacement, updated here
   // unless `update` is false (the force evaluation before the first step, as LAMMPS' setup).
-  KOKKOS_INLINE_FUNCTION static void apply(const ContactParams& p, double dt, double scale,
+  KOKKOS_FORCEINLINE_FUNCTION static void apply(const ContactParams& p, double dt, double scale,
                                            const ContactGeometry& g, const Vec3& vtr, Vec3& shear,
                                            bool update, ContactForce& out) {
     const double kt = p.kt * scale, damp = g.meff * p.gamma_t * scale;

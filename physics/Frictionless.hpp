@@ -8,7 +8,7 @@ namespace repose {
 struct Frictionless {
   static constexpr const char* name = "frictionless";
   static constexpr bool has_history = false;
-  KOKKOS_INLINE_FUNCTION static void apply(const ContactParams&, double /*dt*/, double /*scale*/,
+  KOKKOS_FORCEINLINE_FUNCTION static void apply(const ContactParams&, double /*dt*/, double /*scale*/,
                                            const ContactGeometry&, const Vec3& /*vtr*/, Vec3& /*shear*/,
                                            bool /*update*/, ContactForce& /*out*/) {}
 };

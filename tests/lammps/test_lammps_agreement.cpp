@@ -59,11 +59,11 @@ std::pair<double, double> difference(const Snapshot& a, const Snapshot& b, const
   return {dx, dv};
 }
 
-Snapshot run_lammps(const std::string& data, const std::string& tag, double perturb, long steps) {
+Snapshot run_lammps(const std::string& data, const std::string& tag, double perturb, long steps, double floor) {
   const std::string dump = testing::TempDir() + "/lammps_" + tag + ".dump";
   std::ostringstream cmd;
   cmd << REPOSE_LAMMPS << " -log none -screen none -var data " << data << " -var steps " << steps
-      << " -var theta 24 -var out " << dump << " -var perturb " << perturb << " -in " << REPOSE_LAMMPS_INPUT;
+      << " -var theta 24 -var out " << dump << " -var perturb " << perturb << " -var floor " << floor << " -in " << REPOSE_LAMMPS_INPUT;
   EXPECT_EQ(std::system(cmd.str().c_str()), 0) << cmd.str();
   return read_dump(dump);
 }
@@ -75,6 +75,7 @@ TEST(LammpsAgreement, FirstThousandStepsOfAFlowingChute) {
   Scene scene = build_chute(spec);
   EngineSetup s;
   s.box = scene.box;
+  s.walls = scene.walls(s.params);
   s.gravity = {1.0, 24.0};
   {
     auto pre = make_engine<Kokkos::DefaultHostExecutionSpace>(s, scene.particles);
@@ -83,15 +84,15 @@ TEST(LammpsAgreement, FirstThousandStepsOfAFlowingChute) {
     EXPECT_GT(pre->thermo().z_all, 0.5);  // really in contact
   }
   const std::string data = testing::TempDir() + "/chute.data";
-  write_lammps_data(data, scene, -2.0, 60.0);
+  write_lammps_data(data, scene, scene.floor_z - 1.0, 60.0);
   const Scene start = read_lammps_data(data);  // both codes start from the file's numbers
 
   const long steps = 1000;
   auto engine = make_engine<Kokkos::DefaultHostExecutionSpace>(s, start.particles);
   engine->run(steps);
   const Snapshot repose = from_particles(engine->host_state());
-  const Snapshot lammps = run_lammps(data, "exact", 0.0, steps);
-  const Snapshot perturbed = run_lammps(data, "perturbed", 1e-14, steps);
+  const Snapshot lammps = run_lammps(data, "exact", 0.0, steps, scene.floor_z);
+  const Snapshot perturbed = run_lammps(data, "perturbed", 1e-14, steps, scene.floor_z);
 
   const auto [dx_rl, dv_rl] = difference(repose, lammps, s.box);
   const auto [dx_ll, dv_ll] = difference(lammps, perturbed, s.box);

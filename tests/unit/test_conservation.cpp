@@ -59,6 +59,7 @@ template <class Space>
 double ledger_residual(const Scene& scene, double dt, double time) {
   EngineSetup s;
   s.box = scene.box;
+  s.walls = scene.walls(s.params);
   s.gravity = {1.0, 24.0};
   s.dt = dt;
   auto engine = make_engine<Space>(s, scene.particles);

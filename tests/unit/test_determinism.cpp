@@ -21,6 +21,7 @@ inline Scene small_chute() {
 inline EngineSetup chute_setup(const Scene& scene, double theta) {
   EngineSetup s;
   s.box = scene.box;
+  s.walls = scene.walls(s.params);
   s.gravity = {1.0, theta};
   return s;
 }

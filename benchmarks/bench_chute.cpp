@@ -1,0 +1,168 @@
+// Whole-run benchmark of the paper's chute: Repose against LAMMPS (Debian's lmp, gran/hooke/history)
+// on the same initial configuration, same machine, same run. Prints particle-steps per second (flowing
+// particles x steps / wall time of the step loop) for Repose on Serial (1 core) and OpenMP (all
+// threads), LAMMPS on 1 and 2 MPI ranks, the ratios, the largest position difference between the
+// codes at the end (the error column), and Repose's memory per particle.
+//
+//   bench_chute [--n 8000] [--steps 2000] [--prerun 80000] [--prerun-theta 0] [--lammps lmp] [--input chute.in]
+#include <Kokkos_Core.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "core/ChuteScene.hpp"
+#include "core/LammpsData.hpp"
+#include "core/SoftSphereEngine.hpp"
+
+using namespace repose;
+
+namespace {
+
+struct Args {
+  int n = 8000;
+  long steps = 2000, prerun = 80000;
+  // The fill first collapses into a dense pile at prerun_theta (8 tau: the top falls ~13 d), then
+  // the measured steps flow at 24 degrees.
+  double prerun_theta = 0.0;
+  std::string lammps = REPOSE_LAMMPS, input = REPOSE_LAMMPS_INPUT, dir = "/tmp";
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--n") a.n = std::stoi(v);
+    else if (k == "--steps") a.steps = std::stol(v);
+    else if (k == "--prerun") a.prerun = std::stol(v);
+    else if (k == "--prerun-theta") a.prerun_theta = std::stod(v);
+    else if (k == "--lammps") a.lammps = v;
+    else if (k == "--input") a.input = v;
+    else if (k == "--dir") a.dir = v;
+    else { std::fprintf(stderr, "bench_chute: unknown option %s\n", k.c_str()); std::exit(2); }
+  }
+  return a;
+}
+
+struct Timing { double rate = 0; HostParticles final_state; std::size_t bytes = 0; };
+
+template <class Space>
+Timing time_repose(const EngineSetup& s, const HostParticles& p, long steps, int n_flowing) {
+  SoftSphereEngine<Space, HookeHistory, true> engine(s, p, {});
+  engine.run(10);  // warm-up
+  Kokkos::fence();
+  const auto t0 = std::chrono::steady_clock::now();
+  engine.run(steps);
+  Kokkos::fence();
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Timing t;
+  t.rate = double(n_flowing) * steps / sec;
+  t.final_state = engine.host_state();
+  const auto& q = engine.particles();
+  t.bytes = engine.neighbor_list().bytes() +
+            (q.x.span() * 7 * sizeof(double)) + q.image.span() * sizeof(int) +  // 7 vector fields
+            (q.radius.span() + q.mass.span()) * sizeof(double) + q.gid.span() * 8 + q.flag.span() +
+            engine.stats().elastic.span() * 8 + engine.stats().dissipated.span() * 8 +
+            engine.stats().contacts.span() * 4 + engine.stats().max_overlap.span() * 8 +
+            engine.stats().wall_shear.span() * 8;
+  return t;
+}
+
+struct LammpsRun { double rate = 0; std::map<long, std::array<double, 3>> x; };
+
+LammpsRun time_lammps(const Args& a, const std::string& data, int ranks, long steps, int n_flowing, double floor) {
+  const std::string log = a.dir + "/bench_lammps_" + std::to_string(ranks) + ".log";
+  const std::string dump = a.dir + "/bench_lammps_" + std::to_string(ranks) + ".dump";
+  std::ostringstream cmd;
+  cmd << "mpirun --allow-run-as-root --oversubscribe -np " << ranks << " " << a.lammps << " -log " << log
+      << " -screen none -var data " << data << " -var steps " << steps << " -var theta 24 -var out " << dump
+      << " -var perturb 0 -var floor " << floor << " -in " << a.input;
+  if (std::system(cmd.str().c_str()) != 0) { std::fprintf(stderr, "LAMMPS failed: %s\n", cmd.str().c_str()); std::exit(1); }
+  std::ifstream in(log);
+  std::string line;
+  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps)");
+  std::smatch m;
+  LammpsRun r;
+  while (std::getline(in, line))
+    if (std::regex_search(line, m, loop)) r.rate = double(n_flowing) * std::stol(m[3]) / std::stod(m[1]);
+  std::ifstream d(dump);
+  while (std::getline(d, line) && line.rfind("ITEM: ATOMS", 0) != 0) {}
+  long id;
+  double x, y, z, vx, vy, vz;
+  while (d >> id >> x >> y >> z >> vx >> vy >> vz) r.x[id] = {x, y, z};
+  return r;
+}
+
+double max_difference(const HostParticles& p, const LammpsRun& l, const Box& box) {
+  double worst = 0;
+  for (int i = 0; i < p.n; ++i) {
+    if (p.flag(i) == Frozen) continue;
+    const auto it = l.x.find(p.gid(i) + 1);
+    if (it == l.x.end()) return NAN;
+    for (int d = 0; d < 3; ++d) {
+      double e = p.x(i, d) - it->second[d];
+      if (d < 2) e -= box.length(d) * std::round(e / box.length(d));
+      worst = std::max(worst, std::fabs(e));
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Kokkos::ScopeGuard kokkos(argc, argv);
+  const Args a = parse(argc, argv);
+  ChuteSpec spec;
+  // About the paper's depth (h ~ 40) for any N: the 20 x 10 box grows by a whole factor in x and y.
+  const double factor = std::max(1.0, std::round(std::sqrt(a.n / 8000.0)));
+  spec.lx = 20 * factor;
+  spec.ly = 10 * factor;
+  spec.n_flowing = a.n;
+  spec.fill_spacing = 1.02;  // a tight fill: the pile forms quickly
+  Scene scene = build_chute(spec);
+  EngineSetup s;
+  s.box = scene.box;
+  s.walls = scene.walls(s.params);
+  s.gravity = {1.0, 24.0};
+  std::printf("# chute %g x %g, %d flowing + %d base spheres; %ld steps at 24 deg measured after %ld steps at %g deg\n",
+              spec.lx, spec.ly, a.n, scene.n_base, a.steps, a.prerun, a.prerun_theta);
+  {
+    EngineSetup settle = s;
+    settle.gravity = {1.0, a.prerun_theta};
+    auto pre = make_engine<Kokkos::DefaultExecutionSpace>(settle, scene.particles);
+    pre->run(a.prerun);
+    scene.particles = pre->host_state();
+    const Thermo t = pre->thermo();
+    std::printf("# state at start: z = %.2f (with base %.2f), KE/N = %.3g\n", t.z_flowing, t.z_all, t.ke_trans / t.n_flowing);
+  }
+  const std::string data = a.dir + "/bench_chute.data";
+  double ztop = 0;
+  for (int i = 0; i < scene.particles.n; ++i) ztop = std::max(ztop, scene.particles.x(i, 2));
+  write_lammps_data(data, scene, scene.floor_z - 1.0, ztop + 2.0);
+  const Scene start = read_lammps_data(data);
+
+  const Timing serial = time_repose<Kokkos::Serial>(s, start.particles, a.steps, a.n);
+  const Timing openmp = time_repose<Kokkos::DefaultExecutionSpace>(s, start.particles, a.steps, a.n);
+  const LammpsRun l1 = time_lammps(a, data, 1, a.steps, a.n, scene.floor_z);
+  const LammpsRun l2 = time_lammps(a, data, 2, a.steps, a.n, scene.floor_z);
+  const int threads = Kokkos::DefaultExecutionSpace::concurrency();
+  std::printf("%-34s %14s %10s %14s\n", "code", "p-steps/s", "vs LAMMPS", "max|dx| vs LAMMPS(1)");
+  std::printf("%-34s %14.4g %10s %14s\n", "LAMMPS 1 MPI rank", l1.rate, "1.00", "-");
+  std::printf("%-34s %14.4g %10.2f %14.3g\n", "LAMMPS 2 MPI ranks", l2.rate, l2.rate / l1.rate, max_difference(serial.final_state, l2, s.box));
+  std::printf("%-34s %14.4g %10.2f %14.3g\n", "Repose Serial (1 core)", serial.rate, serial.rate / l1.rate,
+              max_difference(serial.final_state, l1, s.box));
+  char name[64];
+  std::snprintf(name, sizeof name, "Repose %s (%d threads)", Kokkos::DefaultExecutionSpace::name(), threads);
+  std::printf("%-34s %14.4g %10.2f %14.3g\n", name, openmp.rate, openmp.rate / l1.rate, max_difference(openmp.final_state, l1, s.box));
+  std::printf("ratio Repose(%d threads) / LAMMPS(2 ranks) = %.2f\n", threads, openmp.rate / l2.rate);
+  std::printf("Repose memory: %.0f bytes per particle (all state, neighbour list and contact history)\n",
+              double(openmp.bytes) / start.particles.n);
+  return 0;
+}
