@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(consumer CXX C)
+find_package(Repose REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE Repose::repose_core)
