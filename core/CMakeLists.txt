@@ -16,7 +16,8 @@ target_include_directories(repose_core PUBLIC
 target_link_libraries(repose_core PUBLIC Kokkos::kokkos MPI::MPI_C ${HDF5_C_LIBRARIES}
                                   PRIVATE tomlplusplus::tomlplusplus)
 target_include_directories(repose_core PUBLIC ${HDF5_C_INCLUDE_DIRS})
-target_compile_definitions(repose_core PUBLIC ${HDF5_C_DEFINITIONS})
+# The C API of MPI only: no deprecated C++ bindings to link.
+target_compile_definitions(repose_core PUBLIC ${HDF5_C_DEFINITIONS} OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 target_compile_features(repose_core PUBLIC cxx_std_17)
 if(REPOSE_FORCE_SERIAL)
   target_compile_definitions(repose_core PUBLIC REPOSE_FORCE_SERIAL)

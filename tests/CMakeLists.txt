@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 add_subdirectory(unit)
 add_subdirectory(lammps)
+add_subdirectory(mpi)
 
 # find_package(Repose) from an installed tree (host backends only: the consumer uses the host compiler).
 if(NOT Kokkos_ENABLE_CUDA)
@@ -8,3 +9,12 @@ if(NOT Kokkos_ENABLE_CUDA)
            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${Kokkos_DIR})
   set_tests_properties(test_install PROPERTIES LABELS install)
 endif()
+
+# Asking for a backend the Kokkos found lacks fails at configure time, with a message.
+foreach(backend CUDA OPENMP)
+  if(NOT Kokkos_ENABLE_${backend})
+    add_test(NAME test_configure_refuses_${backend}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/configure/refuses_missing_backend.sh ${PROJECT_SOURCE_DIR} ${Kokkos_DIR} ${backend})
+    set_tests_properties(test_configure_refuses_${backend} PROPERTIES LABELS configure)
+  endif()
+endforeach()
