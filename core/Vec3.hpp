@@ -8,7 +8,7 @@ namespace repose {
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
-  KOKKOS_INLINE_FUNCTION Vec3() = default;
+  Vec3() = default;  // (no __host__ __device__ on a defaulted constructor: nvcc ignores it)
   KOKKOS_INLINE_FUNCTION Vec3(double a, double b, double c) : x(a), y(b), z(c) {}
   KOKKOS_INLINE_FUNCTION Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
   KOKKOS_INLINE_FUNCTION Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
