@@ -18,3 +18,7 @@ foreach(backend CUDA OPENMP)
     set_tests_properties(test_configure_refuses_${backend} PROPERTIES LABELS configure)
   endif()
 endforeach()
+
+# The `repose` program end to end (run, output, plot, bad input).
+add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_cli PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# End to end through the `repose` program: a tiny chute run writes a complete HDF5 file whose
+# /thermo rows and final particle count are what the configuration asked for; `repose plot` makes
+# the figures; a bad key exits 2 naming file, line and key, and leaves no output behind.
+#   test_cli.sh REPOSE_BINARY
+set -euo pipefail
+repose=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cat > "$tmp/tiny.toml" <<TOML
+[scene]
+lx = 6.0
+ly = 5.0
+n_flowing = 60
+[run]
+steps = 600
+thermo_every = 200
+[output]
+file = "$tmp/tiny.h5"
+TOML
+OMP_PROC_BIND=false "$repose" run "$tmp/tiny.toml" --set gravity.theta=20.0 > "$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
+grep -q "gamma_t = 25 (= gamma_n/2, LAMMPS' default)" "$tmp/log" || { echo "defaults not logged"; cat "$tmp/log"; exit 1; }
+grep -q "theta = 20 deg" "$tmp/log" || { echo "--set not applied"; exit 1; }
+/usr/bin/python3 - "$tmp/tiny.h5" <<'PY'
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    steps = list(f["thermo/step"][()])
+    assert steps == [0, 200, 400, 600], steps
+    n = f["particles/final/position"].shape
+    frozen = int(f["particles/final/frozen"][()].sum())
+    assert n[1] == 3 and n[0] - frozen == 60, (n, frozen)
+    cfg = f.attrs["config"]
+    cfg = cfg.decode() if isinstance(cfg, bytes) else cfg  # a fixed-length HDF5 string
+    assert "theta = 20" in cfg, cfg
+    print("output ok:", steps, n, "frozen", frozen)
+PY
+"$repose" plot "$tmp/tiny.h5" --out "$tmp/plots" > /dev/null
+for fig in kinetic_energy coordination energy_ledger; do
+  [[ -s $tmp/plots/tiny_$fig.png && -s $tmp/plots/tiny_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
+done
+printf '[contact]\nmu = "high"\n' > "$tmp/bad.toml"
+set +e
+"$repose" run "$tmp/bad.toml" > "$tmp/bad.log" 2>&1
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || { echo "bad config: exit $rc, expected 2"; cat "$tmp/bad.log"; exit 1; }
+grep -q "bad.toml:2: key 'contact.mu' must be a number" "$tmp/bad.log" || { cat "$tmp/bad.log"; exit 1; }
+[[ ! -e $tmp/repose.h5 ]] || { echo "a failed run left output"; exit 1; }
+echo "cli ok"
