@@ -54,8 +54,7 @@ struct Timing { double rate = 0; HostParticles final_state; std::size_t bytes = 
 
 template <class Space>
 Timing time_repose(const EngineSetup& s, const HostParticles& p, long steps, int n_flowing) {
-  SoftSphereEngine<Space, HookeHistory, true> engine(s, p, {});
-  engine.run(10);  // warm-up
+  SoftSphereEngine<Space, HookeHistory, true> engine(s, p, {});  // (setup: first list and forces)
   Kokkos::fence();
   const auto t0 = std::chrono::steady_clock::now();
   engine.run(steps);
