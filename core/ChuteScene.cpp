@@ -55,6 +55,9 @@ std::vector<Sphere> lattice_fill(int n, double lx, double ly, double z0, double 
   return out;
 }
 
+// Base sphere radius: base_ratio times the mean flowing radius.
+double base_radius(const ChuteSpec& spec) { return 0.5 * (spec.radius_min + spec.radius_max) * spec.base_ratio; }
+
 }  // namespace
 
 std::vector<PlaneWall> Scene::walls(const ContactParams& params) const {
@@ -66,7 +69,7 @@ std::vector<PlaneWall> Scene::walls(const ContactParams& params) const {
 }
 
 Scene build_chute_base(const ChuteSpec& spec, const std::function<void(const std::string&)>& log) {
-  const double rb = 0.25 * (spec.radius_min + spec.radius_max) * 2.0 * spec.base_ratio;
+  const double rb = base_radius(spec);
   const int tx = int(std::ceil(spec.lx / 20.0 - 1e-9)), ty = int(std::ceil(spec.ly / 10.0 - 1e-9));
   const double px = spec.lx / tx, py = spec.ly / ty;
   std::mt19937_64 rng(spec.seed);
@@ -136,7 +139,7 @@ Scene build_chute(const ChuteSpec& spec, const std::function<void(const std::str
   Scene scene = build_chute_base(spec, log);
   std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ULL);
   const double spacing = 2.0 * spec.radius_max * spec.fill_spacing;
-  const double rb = 0.5 * (spec.radius_min + spec.radius_max) * spec.base_ratio;
+  const double rb = base_radius(spec);
   const std::vector<Sphere> flow = lattice_fill(spec.n_flowing, spec.lx, spec.ly, rb + spec.radius_max * 0.5,
                                                 spacing, spec.radius_min, spec.radius_max, spec.initial_speed, rng);
   const HostParticles fp = to_particles(flow, spec.density, scene.n_base);
