@@ -24,6 +24,7 @@ struct EngineSetup {
   // physics. Only used to settle prepared packings quickly (like LAMMPS fix viscous).
   double viscous_drag = 0.0;
   int check_every = 100;               // steps between overlap checks (NaN is checked every step)
+  int sort_every = 20;                 // neighbour builds between spatial sorts of the particles; 0: never
 };
 
 // One line of thermodynamic output and the energy ledger (flowing particles only).

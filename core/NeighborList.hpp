@@ -11,6 +11,7 @@
 
 #include "core/Box.hpp"
 #include "core/Particles.hpp"
+#include "core/PermuteRows.hpp"
 
 namespace repose {
 
@@ -212,6 +213,15 @@ struct NeighborList {
         for (int d = 0; d < 3; ++d) sh(i, k, d) = found ? old_shear(i, o, d) : 0.0;
       }
     });
+  }
+
+  // After the particles were reordered by `perm`: the current rows follow their particles (the
+  // next build carries their springs over by global id; neigh itself is rebuilt then).
+  template <class Perm>
+  void permute_history(const Perm& perm) {
+    permute_rows<Space>(count, perm);
+    permute_rows<Space>(partner, perm);
+    permute_rows<Space>(shear, perm);
   }
 
   // Memory held by the list, its history and the spare set.

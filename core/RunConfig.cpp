@@ -81,6 +81,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   tr.get("skin", s.skin, 1e-6, 1e3);
   tr.get("thermo_every", c.thermo_every, 1, 2e9);
   tr.get("check_every", s.check_every, 1, 2e9);
+  tr.get("sort_every", s.sort_every, 0, 2e9);
   tr.choice("backend", c.backend, {"default", "serial", "openmp", "cuda"});
   tr.reject_unknown();
 
@@ -121,6 +122,7 @@ std::string describe(const RunConfig& c) {
     << "\ngravity: g = " << s.gravity.g << " at theta = " << s.gravity.theta_deg << " deg, g (sin theta, 0, -cos theta)"
     << "\nrun: dt = " << s.dt << ", steps = " << c.steps << ", skin = " << s.skin << " (rebuild at half the skin)"
     << ", thermo every " << c.thermo_every << ", overlap check every " << s.check_every
+    << ", spatial sort every " << s.sort_every << " neighbour builds"
     << "\ncoordination: z counts overlapping pairs per flowing particle; z_flowing without and z_all with base contacts"
     << "\noutput: " << c.output;
   return o.str();

@@ -9,6 +9,7 @@
 #include "core/Engine.hpp"
 #include "core/NumericalError.hpp"
 #include "core/PeriodicWrap.hpp"
+#include "core/SpatialSort.hpp"
 #include "core/ThermoReduce.hpp"
 #include "core/StabilityGuard.hpp"
 #include "core/VelocityVerlet.hpp"
@@ -72,6 +73,7 @@ class SoftSphereEngine final : public Engine {
  private:
   void rebuild() {
     wrap_periodic(p_, setup_.box);
+    if (setup_.sort_every > 0 && list_.builds % setup_.sort_every == 0) sort_spatially(p_, stats_, list_, setup_.box);
     list_.build(p_, setup_.box);
   }
   void compute_forces(bool advance = true) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <map>
+#include <numeric>
+#include "core/PermuteRows.hpp"
 #include <random>
 
 #include "Backends.hpp"
@@ -92,6 +95,53 @@ TYPED_TEST(PairForces, ExactlyAntisymmetric) {
   check_antisymmetry<TypeParam, HookeHistory>("hooke", true);
   check_antisymmetry<TypeParam, HertzHistory>("hertz", true);
   check_antisymmetry<TypeParam, HookeFrictionless>("hooke", false);
+}
+
+}  // namespace repose::test
+
+namespace repose::test {
+
+template <class Space>
+class Reordering : public ::testing::Test {};
+TYPED_TEST_SUITE(Reordering, Backends, BackendName);
+
+// Sorting the particles in memory at every neighbour build, or never, gives the same trajectory
+// bit for bit: forces are summed in partner-gid order and springs are keyed by gids, not slots.
+TYPED_TEST(Reordering, SpatialSortDoesNotChangeTheTrajectory) {
+  Scene scene = small_chute();
+  // Scramble the memory order first (gids unchanged), so the sort has real work to do.
+  {
+    using Host = Kokkos::DefaultHostExecutionSpace;
+    HostParticles& p = scene.particles;
+    Kokkos::View<int*, Host::memory_space> perm("perm", p.n);
+    std::vector<int> order(p.n);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), std::mt19937(3));
+    for (int i = 0; i < p.n; ++i) perm(i) = order[i];
+    permute_rows<Host>(p.x, perm); permute_rows<Host>(p.v, perm); permute_rows<Host>(p.radius, perm);
+    permute_rows<Host>(p.mass, perm); permute_rows<Host>(p.gid, perm); permute_rows<Host>(p.flag, perm);
+  }
+  auto run = [&](int sort_every) {
+    EngineSetup s = chute_setup(scene, 24.0);
+    s.sort_every = sort_every;
+    auto engine = make_engine<TypeParam>(s, scene.particles);
+    engine->run(12000);
+    EXPECT_GT(engine->neighbor_builds(), 5);
+    return engine->host_state();
+  };
+  const HostParticles sorted = run(1), unsorted = run(0);
+  std::map<std::int64_t, int> where;
+  for (int i = 0; i < sorted.n; ++i) where[sorted.gid(i)] = i;
+  int moved = 0, differing = 0;
+  for (int i = 0; i < unsorted.n; ++i) {
+    const int k = where.at(unsorted.gid(i));
+    moved += k != i;
+    for (int d = 0; d < 3; ++d)
+      differing += !same_bits(sorted.x(k, d), unsorted.x(i, d)) + !same_bits(sorted.v(k, d), unsorted.v(i, d)) +
+                   !same_bits(sorted.omega(k, d), unsorted.omega(i, d));
+  }
+  EXPECT_GT(moved, sorted.n / 2);  // the sort really reordered the particles
+  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace repose::test
