@@ -56,6 +56,7 @@ TYPED_TEST(Neighbors, MatchesBruteForceAndIsSortedByGid) {
   EngineSetup s = free_space(6.0, 5.0);
   s.skin = 0.15;
   s.check_every = 1000000;  // the random cloud overlaps heavily; only the list is under test
+  s.sort_every = 0;         // keep the input order: the test indexes the host copy
   s.dt = 1e-6;
   const HostParticles p = random_cloud(600, 6.0, 5.0, 4.0, 3);
   SoftSphereEngine<TypeParam, HookeHistory, false> engine(s, p, {});
@@ -104,6 +105,7 @@ void fill_spring_keys(const NeighborList<Space>& list, const Particles<Space>& d
 TYPED_TEST(Neighbors, HistoryIsKeyedByGlobalIds) {
   EngineSetup s = free_space(6.0, 5.0);
   s.check_every = 1000000;
+  s.sort_every = 0;
   s.dt = 1e-6;
   HostParticles p = random_cloud(400, 6.0, 5.0, 4.0, 5);
   SoftSphereEngine<TypeParam, HookeHistory, false> engine(s, p, {});
