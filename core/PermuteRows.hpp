@@ -4,24 +4,40 @@
 
 namespace repose {
 
-// v(i, ...) <- v(perm(i), ...) for a View of rank 1 to 3.
+// out(i, ...) = in(perm(i), ...), one functor per View rank (nvcc allows no constexpr-if captures).
+template <class V, class P, unsigned Rank = V::rank>
+struct GatherRows;
+
+template <class V, class P>
+struct GatherRows<V, P, 1> {
+  V out, in; P perm;
+  KOKKOS_INLINE_FUNCTION void operator()(int i) const { out(i) = in(perm(i)); }
+};
+template <class V, class P>
+struct GatherRows<V, P, 2> {
+  V out, in; P perm;
+  KOKKOS_INLINE_FUNCTION void operator()(int i) const {
+    for (std::size_t a = 0; a < in.extent(1); ++a) out(i, a) = in(perm(i), a);
+  }
+};
+template <class V, class P>
+struct GatherRows<V, P, 3> {
+  V out, in; P perm;
+  KOKKOS_INLINE_FUNCTION void operator()(int i) const {
+    for (std::size_t a = 0; a < in.extent(1); ++a)
+      for (std::size_t b = 0; b < in.extent(2); ++b) out(i, a, b) = in(perm(i), a, b);
+  }
+};
+
+// v(i, ...) <- v(perm(i), ...), in place: every holder of v (integrator, kernels) sees the new order.
 template <class Space, class V>
 void permute_rows(const V& v, const Kokkos::View<int*, typename Space::memory_space>& perm) {
+  using P = Kokkos::View<int*, typename Space::memory_space>;
   if (v.extent(0) != perm.extent(0)) return;  // not allocated (e.g. no history in a frictionless run)
   V out(Kokkos::view_alloc(v.label(), Kokkos::WithoutInitializing), v.layout());
-  const V in = v;
-  Kokkos::parallel_for("repose::permute_rows", Kokkos::RangePolicy<Space>(0, int(perm.extent(0))), KOKKOS_LAMBDA(int i) {
-    const int src = perm(i);
-    if constexpr (V::rank == 1) {
-      out(i) = in(src);
-    } else if constexpr (V::rank == 2) {
-      for (std::size_t a = 0; a < in.extent(1); ++a) out(i, a) = in(src, a);
-    } else {
-      for (std::size_t a = 0; a < in.extent(1); ++a)
-        for (std::size_t b = 0; b < in.extent(2); ++b) out(i, a, b) = in(src, a, b);
-    }
-  });
-  Kokkos::deep_copy(v, out);  // in place: every holder of v (integrator, kernels) sees the new order
+  Kokkos::parallel_for("repose::permute_rows", Kokkos::RangePolicy<Space>(0, int(perm.extent(0))),
+                       GatherRows<V, P>{out, v, perm});
+  Kokkos::deep_copy(v, out);
 }
 
 }  // namespace repose
