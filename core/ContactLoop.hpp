@@ -28,6 +28,11 @@ struct ContactStats {
   View<int* [3]> contacts;      // contacts with flowing partners, with frozen partners, sliding ones
   View<double*> max_overlap;    // largest overlap / smaller diameter among i's contacts
   View<double** [3]> wall_shear; // tangential spring of (i, wall w)
+  // Filled only by a recording evaluation (ContactKernel::record), aligned with the neighbour
+  // rows: force on i from neigh(i, k) (x, y, z), signed normal force magnitude, and 1 where row i
+  // owns the contact (i has the lower gid, or its partner is frozen), else 0. Each contact is
+  // owned by exactly one row, which is how the analysis stage counts every contact once.
+  View<double** [5]> pair_force;
 
   void resize(int n) {
     elastic = View<double* [2]>("elastic", n);
@@ -65,6 +70,8 @@ struct ContactKernel {
   // false for the evaluation before the first step: springs are not advanced and no energy is
   // booked as dissipated (LAMMPS' setup does the same).
   bool advance = true;
+  // true: store every contact's force in stats.pair_force for the analysis stage.
+  bool record = false;
 
   void run() {
     Kokkos::Profiling::pushRegion("repose::ContactKernel");
@@ -121,6 +128,7 @@ struct ContactKernel {
     Vec3 del = load3(p.x, a) - load3(p.x, b);
     box.minimum_image(del);
     const double rsq = norm2(del), ra = p.radius(a), rb = p.radius(b), radsum = ra + rb;
+    if (record) stats.pair_force(i, k, 4) = 0.0;
     if (rsq >= radsum * radsum) {
       if constexpr (Law::has_history) for (int d = 0; d < 3; ++d) list.shear(i, k, d) = 0.0;
       return;
@@ -148,10 +156,17 @@ struct ContactKernel {
     acc.td_t -= ri * tor_d;
     const bool partner_frozen = p.flag(j) == Frozen;
     if (i_first || partner_frozen) acc.add_owned(c);   // each pair's energies counted once
+    if (record) record_pair(i, k, i_first ? c.f : -c.f, c.fn, i_first || partner_frozen);
     ++acc.contacts[partner_frozen ? 1 : 0];
     if (c.sliding) ++acc.contacts[2];
     const double ratio = g.overlap / (2.0 * kmin(ra, rb));
     if (ratio > acc.max_overlap) acc.max_overlap = ratio;
+  }
+
+  KOKKOS_INLINE_FUNCTION void record_pair(int i, int k, const Vec3& f, double fn, bool owned) const {
+    stats.pair_force(i, k, 0) = f.x; stats.pair_force(i, k, 1) = f.y; stats.pair_force(i, k, 2) = f.z;
+    stats.pair_force(i, k, 3) = fn;
+    stats.pair_force(i, k, 4) = owned ? 1.0 : 0.0;
   }
 
   KOKKOS_FORCEINLINE_FUNCTION void wall(int i, int w, Accumulator& acc) const {

@@ -13,7 +13,8 @@ namespace repose {
 class Engine {
  public:
   virtual ~Engine() = default;
-  virtual void run(long steps) = 0;
+  // record_contacts: the last step also stores every contact's force for the analysis stage.
+  virtual void run(long steps, bool record_contacts = false) = 0;
   virtual Thermo thermo() = 0;
   virtual HostParticles host_state() const = 0;
   virtual void set_gravity(const Gravity& g) = 0;

@@ -9,6 +9,7 @@
 #include "core/Engine.hpp"
 #include "core/NumericalError.hpp"
 #include "core/PeriodicWrap.hpp"
+#include "core/SampleView.hpp"
 #include "core/SpatialSort.hpp"
 #include "core/ThermoReduce.hpp"
 #include "core/StabilityGuard.hpp"
@@ -17,7 +18,7 @@
 namespace repose {
 
 template <class Space, class Law, bool HasWalls>
-class SoftSphereEngine final : public Engine {
+class SoftSphereEngine final : public Engine, public SampleSource<Space> {
  public:
   SoftSphereEngine(const EngineSetup& setup, const HostParticles& host, std::function<void(const std::string&)> w)
       : setup_(setup) {
@@ -34,15 +35,16 @@ class SoftSphereEngine final : public Engine {
     compute_forces(false);
   }
 
-  void run(long steps) override {
+  void run(long steps, bool record_contacts = false) override {
     VelocityVerlet<Space, Law::needs_rotation> vv{p_, setup_.dt};
     for (long s = 0; s < steps; ++s) {
+      const bool record = record_contacts && s == steps - 1;
       vv.initial();
       const double d2 = max_displacement2(p_);
       ++step_;
       if (!(d2 < 1e300)) report_nonfinite(p_, step_);
       if (d2 > 0.25 * setup_.skin * setup_.skin) rebuild();
-      compute_forces();
+      compute_forces(true, record);
       vv.final();
       if (step_ % setup_.check_every == 0) check_overlaps(p_, stats_, step_, warn, warned_overlap_);
     }
@@ -65,7 +67,11 @@ class SoftSphereEngine final : public Engine {
     return s.str();
   }
 
-  // Direct access for the tests and the analysis stage.
+  SampleView<Space> sample_view() override {
+    return {p_, list_, stats_, setup_.box, setup_.gravity, step_, step_ * setup_.dt};
+  }
+
+  // Direct access for the tests.
   Particles<Space>& particles() { return p_; }
   NeighborList<Space>& neighbor_list() { return list_; }
   ContactStats<Space>& stats() { return stats_; }
@@ -76,9 +82,11 @@ class SoftSphereEngine final : public Engine {
     if (setup_.sort_every > 0 && list_.builds % setup_.sort_every == 0) sort_spatially(p_, stats_, list_, setup_.box);
     list_.build(p_, setup_.box);
   }
-  void compute_forces(bool advance = true) {
+  void compute_forces(bool advance = true, bool record = false) {
+    if (record && (stats_.pair_force.extent(0) != list_.neigh.extent(0) || stats_.pair_force.extent(1) != list_.neigh.extent(1)))
+      stats_.pair_force = decltype(stats_.pair_force)("pair_force", list_.neigh.extent(0), list_.neigh.extent(1));
     ContactKernel<Space, Law, HasWalls>{p_,    list_, stats_, setup_.params, walls_, setup_.box, setup_.gravity.vector(),
-                                        setup_.dt, setup_.viscous_drag, advance}.run();
+                                        setup_.dt, setup_.viscous_drag, advance, record}.run();
   }
 
   EngineSetup setup_;

@@ -1,0 +1,136 @@
+#pragma once
+// A multiple-tau correlator per item (particle), averaged over items, on the items' memory space.
+// Each item keeps p values per level and component in single precision (the memory that matters
+// at 10^6 particles); the sums over items and origins are double precision on the host.
+//   Product:          <a(t0 + t) a(t0)>          (velocity autocorrelation)
+//   SquareDifference: <(a(t0 + t) - a(t0))^2>    (mean squared displacement)
+#include <Kokkos_Core.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/MultipleTauSchedule.hpp"
+
+namespace repose {
+
+enum class CorrelationKind { Product, SquareDifference };
+
+constexpr int max_correlator_levels = 40;
+
+template <class Space>
+class ParticleCorrelator {
+ public:
+  using memory_space = typename Space::memory_space;
+  using Signal = Kokkos::View<double**, memory_space>;  // (item, component) at one sample
+
+  ParticleCorrelator(const MultipleTauSpec& spec, CorrelationKind kind, int items, int components)
+      : schedule_(spec), kind_(kind), items_(items), comps_(components),
+        values_("correlator_values", items, components, spec.levels, spec.points),
+        pending_("correlator_pending", items, components, spec.levels),
+        sums_(std::size_t(components) * schedule_.slots(), 0.0), counts_(schedule_.slots(), 0) {}
+
+  const MultipleTauSchedule& schedule() const { return schedule_; }
+  int components() const { return comps_; }
+  std::size_t bytes_per_item() const { return sizeof(float) * comps_ * schedule_.spec().levels * (schedule_.spec().points + 1); }
+
+  // Takes one sample of every item's signal and correlates it with the stored past.
+  void push(const Signal& signal) {
+    Kokkos::Profiling::pushRegion("repose::ParticleCorrelator::push");
+    const int fed = schedule_.levels_fed();
+    store(signal, fed);
+    correlate(schedule_.tasks(fed));
+    schedule_.advance();
+    Kokkos::Profiling::popRegion();
+  }
+
+  // Lags (in samples) that have at least one origin, and the correlation of component c there.
+  std::vector<long> lags() const { return collect<long>([&](int l, int j, int) { return schedule_.lag(l, j); }, 0); }
+  std::vector<double> values(int c) const {
+    return collect<double>([&](int, int, int s) { return sums_[std::size_t(c) * schedule_.slots() + s] / (double(counts_[s]) * items_); }, c);
+  }
+  std::vector<double> origins() const { return collect<double>([&](int, int, int s) { return double(counts_[s]); }, 0); }
+
+ private:
+  // Pushes the new sample through the levels it feeds: level l + 1 gets the mean (or the first)
+  // of each m consecutive level-l values.
+  void store(const Signal& signal, int fed) {
+    struct Ring { int pos[max_correlator_levels]; int group_start[max_correlator_levels]; } ring;
+    const int m = schedule_.spec().combine;
+    for (int l = 0; l < fed; ++l) {
+      const long k = schedule_.count_after(l) - 1;
+      ring.pos[l] = schedule_.ring(k);
+      ring.group_start[l] = (k % m) == 0;
+    }
+    const bool average = schedule_.spec().average;
+    const int comps = comps_;
+    const double inv_m = 1.0 / m;
+    const auto values = values_;
+    const auto pending = pending_;
+    Kokkos::parallel_for("repose::correlator_store", Kokkos::RangePolicy<Space>(0, items_), KOKKOS_LAMBDA(int i) {
+      for (int c = 0; c < comps; ++c) {
+        double v = signal(i, c);
+        for (int l = 0; l < fed; ++l) {
+          values(i, c, l, ring.pos[l]) = float(v);
+          if (average) {
+            const double sum = (ring.group_start[l] ? 0.0 : double(pending(i, c, l))) + v;
+            pending(i, c, l) = float(sum);
+            v = sum * inv_m;         // used only if level l + 1 is fed now (the group is complete)
+          } else {
+            if (ring.group_start[l]) pending(i, c, l) = float(v);
+            v = pending(i, c, l);
+          }
+        }
+      }
+    });
+  }
+
+  void correlate(const std::vector<LagTask>& tasks) {
+    if (tasks.empty()) return;
+    const int nt = int(tasks.size()), comps = comps_, n = items_;
+    Kokkos::View<int* [3], memory_space> task("correlator_tasks", nt);
+    auto task_h = Kokkos::create_mirror_view(task);
+    for (int t = 0; t < nt; ++t) { task_h(t, 0) = tasks[t].level; task_h(t, 1) = tasks[t].now; task_h(t, 2) = tasks[t].then; }
+    Kokkos::deep_copy(task, task_h);
+    Kokkos::View<double*, memory_space> out("correlator_out", std::size_t(nt) * comps);
+    const auto values = values_;
+    const bool square = kind_ == CorrelationKind::SquareDifference;
+    using Team = typename Kokkos::TeamPolicy<Space>::member_type;
+    Kokkos::parallel_for("repose::correlator_lags", Kokkos::TeamPolicy<Space>(nt * comps, Kokkos::AUTO),
+        KOKKOS_LAMBDA(const Team& team) {
+          const int t = team.league_rank() / comps, c = team.league_rank() % comps;
+          const int l = task(t, 0), now = task(t, 1), then = task(t, 2);
+          double sum = 0;
+          Kokkos::parallel_reduce(Kokkos::TeamThreadRange(team, n), [&](int i, double& s) {
+            const double a = values(i, c, l, now), b = values(i, c, l, then);
+            s += square ? (a - b) * (a - b) : a * b;
+          }, sum);
+          Kokkos::single(Kokkos::PerTeam(team), [&]() { out(t * comps + c) = sum; });
+        });
+    auto out_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
+    const int p = schedule_.spec().points;
+    for (int t = 0; t < nt; ++t) {
+      const int s = tasks[t].level * p + tasks[t].slot;
+      ++counts_[s];
+      for (int c = 0; c < comps; ++c) sums_[std::size_t(c) * schedule_.slots() + s] += out_h(t * comps + c);
+    }
+  }
+
+  template <class T, class F>
+  std::vector<T> collect(F value, int) const {
+    std::vector<T> out;
+    const int p = schedule_.spec().points;
+    for (int l = 0; l < schedule_.spec().levels; ++l)
+      for (int j = schedule_.first_slot(l); j < p; ++j)
+        if (counts_[l * p + j] > 0) out.push_back(value(l, j, l * p + j));
+    return out;
+  }
+
+  MultipleTauSchedule schedule_;
+  CorrelationKind kind_;
+  int items_, comps_;
+  Kokkos::View<float****, memory_space> values_;  // (item, component, level, ring slot)
+  Kokkos::View<float***, memory_space> pending_;  // running sum (or first value) of the group of m
+  std::vector<double> sums_;                       // (component, level * p + slot)
+  std::vector<long> counts_;                       // origins per (level, slot)
+};
+
+}  // namespace repose
