@@ -8,6 +8,8 @@ add_library(repose_core
   MakeEngine.cpp
   RunConfig.cpp
   Simulation.cpp
+  ../analysis/MakeAnalysis.cpp
+  ../analysis/PairCorrelator.cpp
 )
 add_library(Repose::core ALIAS repose_core)
 target_include_directories(repose_core PUBLIC

@@ -89,6 +89,24 @@ void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& d
   write_array(file_, path, H5T_NATIVE_INT64, data, shape);
 }
 
+void Hdf5File::put(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+  if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0) {
+    const hid_t d = H5Dopen2(file_, path.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Dget_space(d);
+    std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space));
+    H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+    H5Sclose(space);
+    if (dims == shape) {
+      check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "rewrite " + path);
+      H5Dclose(d);
+      return;
+    }
+    H5Dclose(d);
+    check(H5Ldelete(file_, path.c_str(), H5P_DEFAULT), "replace " + path);
+  }
+  write(path, data, shape);
+}
+
 void Hdf5File::attribute(const std::string& object, const std::string& name, const std::string& value) {
   const hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, value.size() + 1);

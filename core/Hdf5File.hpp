@@ -22,6 +22,9 @@ class Hdf5File {
   // Writes an array with the given shape (row-major).
   void write(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape);
   void write(const std::string& path, const std::vector<std::int64_t>& data, const std::vector<hsize_t>& shape);
+  // Writes or rewrites `path`: in place when the shape is unchanged (results that are refreshed
+  // at every output), else replacing it.
+  void put(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape);
   void attribute(const std::string& object, const std::string& name, const std::string& value);
   void attribute(const std::string& object, const std::string& name, double value);
   void flush();

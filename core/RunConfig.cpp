@@ -9,9 +9,41 @@
 
 namespace repose {
 
+namespace {
+
+void read_multiple_tau(ConfigTable& t, const char* prefix, MultipleTauSpec& s) {
+  const std::string p(prefix);
+  const std::string points = p + "_points", combine = p + "_combine", levels = p + "_levels", average = p + "_average";
+  t.get(points.c_str(), s.points, 2, 1024);
+  t.get(combine.c_str(), s.combine, 2, 64);
+  t.get(levels.c_str(), s.levels, 1, 40);
+  t.get(average.c_str(), s.average);
+  if (s.points % s.combine != 0) t.fail(points.c_str(), "must be a multiple of " + combine + " (" + std::to_string(s.combine) + ")");
+}
+
+void read_analysis(ConfigTable t, AnalysisSpec& a) {
+  t.get("enabled", a.enabled);
+  t.get("correlate_every", a.correlate_every, 0, 2e9);
+  read_multiple_tau(t, "vacf", a.velocity);
+  read_multiple_tau(t, "msd", a.displacement);
+  t.get("force_every", a.force_every, 0, 2e9);
+  read_multiple_tau(t, "force", a.force);
+  t.get("pf_every", a.pf_every, 0, 2e9);
+  t.get("pf_max", a.pf_max, 1e-3, 1e6);
+  t.get("pf_bins", a.pf_bins, 1, 1e7);
+  t.get("z_high", a.z_high, 0, 100);
+  t.get("z_low", a.z_low, 0, 100);
+  t.get("profile_every", a.profile_every, 0, 2e9);
+  t.get("bin_width", a.bin_width, 1e-3, 1e6);
+  t.get("network_every", a.network_every, 0, 2e9);
+  t.reject_unknown();
+}
+
+}  // namespace
+
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
   const ConfigDocument doc(text, name, overrides);
-  doc.only_sections({"units", "scene", "contact", "gravity", "run", "output"});
+  doc.only_sections({"units", "scene", "contact", "gravity", "run", "output", "analysis"});
   RunConfig c;
   c.source = name;
   c.text = doc.effective_text();
@@ -88,6 +120,8 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ConfigTable to = doc.table("output");
   to.get("file", c.output);
   to.reject_unknown();
+
+  read_analysis(doc.table("analysis"), c.analysis);
   return c;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/AnalysisSpec.hpp"
 #include "core/ChuteScene.hpp"
 #include "core/ConfigReader.hpp"
 #include "core/EngineSetup.hpp"
@@ -26,6 +27,7 @@ struct RunConfig {
   int thermo_every = 1000;
   std::string output = "repose.h5";
   std::string backend = "default";
+  AnalysisSpec analysis;
 };
 
 // Reads and validates `path`; each override is "dotted.key=toml-value" (from --set).

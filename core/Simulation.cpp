@@ -9,6 +9,7 @@
 #include <memory>
 #include <sstream>
 
+#include "analysis/Analysis.hpp"
 #include "core/BuildInfo.hpp"
 #include "core/Engine.hpp"
 #include "core/ExecutionSpaces.hpp"
@@ -31,22 +32,35 @@ Scene make_scene(const RunConfig& c, std::ostream& log) {
   return build_chute(c.chute, [&](const std::string& m) { log << m << "\n"; });
 }
 
-std::unique_ptr<Engine> make_engine_for(const RunConfig& c, const EngineSetup& s, const HostParticles& p, std::ostream& log) {
-  auto warn = [&log](const std::string& m) { log << m << "\n"; };
+// The engine and the analysis stage, both on the execution space the configuration names.
+struct Pipeline {
+  std::unique_ptr<Engine> engine;
+  std::unique_ptr<AnalysisStage> analysis;
+};
+
+template <class Space>
+Pipeline make_pipeline_on(const RunConfig& c, const EngineSetup& s, const HostParticles& p, std::ostream& log) {
+  Pipeline out;
+  out.engine = make_engine<Space>(s, p, [&log](const std::string& m) { log << m << "\n"; });
+  out.analysis = make_analysis<Space>(c.analysis, *out.engine);
+  return out;
+}
+
+Pipeline make_pipeline(const RunConfig& c, const EngineSetup& s, const HostParticles& p, std::ostream& log) {
   if (c.backend == "serial") {
 #ifdef KOKKOS_ENABLE_SERIAL
-    return make_engine<Kokkos::Serial>(s, p, warn);
+    return make_pipeline_on<Kokkos::Serial>(c, s, p, log);
 #endif
   } else if (c.backend == "openmp") {
 #ifdef KOKKOS_ENABLE_OPENMP
-    return make_engine<Kokkos::OpenMP>(s, p, warn);
+    return make_pipeline_on<Kokkos::OpenMP>(c, s, p, log);
 #endif
   } else if (c.backend == "cuda") {
 #ifdef KOKKOS_ENABLE_CUDA
-    return make_engine<Kokkos::Cuda>(s, p, warn);
+    return make_pipeline_on<Kokkos::Cuda>(c, s, p, log);
 #endif
   } else {
-    return make_engine<DefaultSpace>(s, p, warn);
+    return make_pipeline_on<DefaultSpace>(c, s, p, log);
   }
   throw ConfigError(c.source + ": key 'run.backend' is '" + c.backend + "', which this build does not have (" +
                     build_info().backends + ")");
@@ -62,7 +76,6 @@ void append_thermo(Hdf5File& out, const Thermo& t) {
                            t.diss_normal / n, t.diss_tangential / n, t.diss_sliding / n, t.z_flowing, t.z_all,
                            t.sliding_fraction, t.max_overlap};
   for (std::size_t k = 0; k < std::size(thermo_fields); ++k) out.append(std::string("/thermo/") + thermo_fields[k], values[k]);
-  out.flush();
 }
 
 void write_final(Hdf5File& out, const HostParticles& p) {
@@ -101,8 +114,10 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log) {
   EngineSetup setup = c.setup;
   setup.box = scene.box;
   setup.walls = scene.walls(setup.params);
-  auto engine = make_engine_for(c, setup, scene.particles, log);
-  log << "engine: " << engine->description() << ", " << scene.particles.n << " particles\n";
+  Pipeline pipe = make_pipeline(c, setup, scene.particles, log);
+  Engine* engine = pipe.engine.get();
+  AnalysisStage& analysis = *pipe.analysis;
+  log << "engine: " << engine->description() << ", " << scene.particles.n << " particles\n" << analysis.describe() << "\n";
 
   const std::string tmp = c.output + ".tmp." + std::to_string(::getpid());
   RunSummary summary;
@@ -119,16 +134,27 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log) {
     const Thermo t0 = engine->thermo();
     append_thermo(out, t0);
     const auto start = std::chrono::steady_clock::now();
-    double rate = 0;
+    auto t_line = start;
+    long next_sample = analysis.next_sample(0), line_start = 0;
     for (long done = 0; done < c.steps;) {
-      const long chunk = std::min<long>(c.thermo_every, c.steps - done);
-      const auto t_chunk = std::chrono::steady_clock::now();
-      engine->run(chunk);
-      done += chunk;
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_chunk).count();
+      const long next_line = std::min(c.steps, (done / c.thermo_every + 1) * c.thermo_every);
+      const long target = std::min(next_line, next_sample);
+      const bool sampling = target == next_sample;
+      engine->run(target - done, sampling);
+      done = target;
+      if (sampling) {
+        analysis.sample(*engine);
+        next_sample = analysis.next_sample(done);
+      }
+      if (done != next_line) continue;
+      const auto now = std::chrono::steady_clock::now();
       const Thermo t = engine->thermo();
-      rate = t.n_flowing * double(chunk) / std::max(sec, 1e-9);
+      const double rate = t.n_flowing * double(done - line_start) / std::max(std::chrono::duration<double>(now - t_line).count(), 1e-9);
+      t_line = now;
+      line_start = done;
       append_thermo(out, t);
+      analysis.write(out);
+      out.flush();
       log << log_line(t, t0, rate) << "\n" << std::flush;
       summary.last = t;
     }

@@ -1,0 +1,31 @@
+#pragma once
+// The in-situ analysis stage: the observers a run asks for ([analysis] in the configuration),
+// sampled by the driver at their intervals on the engine's own execution space, and written
+// into the run's HDF5 file as they go (a crash loses at most the last interval).
+#include <memory>
+#include <string>
+
+#include "analysis/AnalysisSpec.hpp"
+#include "core/Engine.hpp"
+#include "core/Hdf5File.hpp"
+
+namespace repose {
+
+class AnalysisStage {
+ public:
+  virtual ~AnalysisStage() = default;
+  // The first step after `step` at which some observer samples (a huge number if none does).
+  virtual long next_sample(long step) const = 0;
+  // Samples the observers due at the engine's current step; the engine's last step must have
+  // recorded its contacts (Engine::run(steps, true)).
+  virtual void sample(Engine& engine) = 0;
+  virtual void write(Hdf5File& out) = 0;
+  virtual std::string describe() const = 0;
+  virtual std::size_t bytes_per_particle() const = 0;
+};
+
+// The stage for an engine made by make_engine<Space>: same execution space, same memory.
+template <class Space>
+std::unique_ptr<AnalysisStage> make_analysis(const AnalysisSpec& spec, Engine& engine);
+
+}  // namespace repose

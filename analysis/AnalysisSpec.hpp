@@ -1,0 +1,29 @@
+#pragma once
+// What the analysis stage measures and how often ([analysis] in the run configuration,
+// docs/config.md). Intervals are in time steps; 0 switches an observer off.
+#include "analysis/MultipleTauSchedule.hpp"
+
+namespace repose {
+
+struct AnalysisSpec {
+  bool enabled = true;
+  // MSD and velocity autocorrelation, per flowing particle (analysis/DynamicsObserver.hpp).
+  int correlate_every = 100;
+  MultipleTauSpec velocity{16, 2, 10, true};      // C(t): block averages (Ramirez et al.)
+  MultipleTauSpec displacement{16, 2, 12, false};  // MSD: decimated, unbiased for diffusion
+  // Distinct contact force-force correlation F(t) (analysis/ForceCorrelationObserver.hpp).
+  int force_every = 100;
+  MultipleTauSpec force{16, 2, 6, true};
+  // P(f) (analysis/ForceDistributionObserver.hpp): f = f_n / <f_n> of the configuration.
+  int pf_every = 1000;
+  double pf_max = 8.0;
+  int pf_bins = 160;
+  double z_high = 3.5, z_low = 2.0;
+  // Depth profiles (analysis/ProfileObserver.hpp) and the bins C_x and the x-MSD take u_x(z) from.
+  int profile_every = 1000;
+  double bin_width = 1.0;
+  // Contact-network snapshots (analysis/NetworkObserver.hpp).
+  int network_every = 0;
+};
+
+}  // namespace repose

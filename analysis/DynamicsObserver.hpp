@@ -1,0 +1,120 @@
+#pragma once
+// Mean squared displacements and velocity autocorrelations of the flowing particles, on the fly
+// (physics.md definitions), components x, y, z:
+//   MSD_z = <(z(t0+t) - z(t0))^2>, MSD_y likewise with the unwrapped y. x carries the mean flow,
+//   so MSD_x is that of the non-affine displacement: the integral of v_x - u_x(z) over the
+//   sample interval (rectangle rule), u_x(z) the mass-weighted mean of the depth bin at that sample.
+//   C_a(t) = <v_a(t0+t) v_a(t0)> for y and z, and for v_x - u_x(z).
+#include <Kokkos_Core.hpp>
+#include <sstream>
+
+#include "analysis/AnalysisSpec.hpp"
+#include "analysis/DepthBins.hpp"
+#include "analysis/ItemIndex.hpp"
+#include "analysis/Observer.hpp"
+#include "analysis/ParticleCorrelator.hpp"
+
+namespace repose {
+
+template <class Space>
+class DynamicsObserver final : public Observer<Space> {
+ public:
+  using memory_space = typename Space::memory_space;
+
+  DynamicsObserver(const AnalysisSpec& spec, const SampleView<Space>& first, double dt)
+      : every_(spec.correlate_every), dt_sample_(spec.correlate_every * dt), index_(first.p),
+        bins_(DepthBins::covering(first.p, spec.bin_width)),
+        msd_(spec.displacement, CorrelationKind::SquareDifference, index_.items, 3),
+        vacf_(spec.velocity, CorrelationKind::Product, index_.items, 3),
+        origin_("msd_origin", index_.items, 3), msd_signal_("msd_signal", index_.items, 3),
+        vacf_signal_("vacf_signal", index_.items, 3), flow_("bin_flow", bins_.count, 2) {}
+
+  int every() const override { return every_; }
+  std::size_t bytes_per_particle() const override {
+    return msd_.bytes_per_item() + vacf_.bytes_per_item() + sizeof(double) * 3;  // + origins, non-affine x
+  }
+  std::string describe() const override {
+    std::ostringstream o;
+    o << "MSD (x non-affine, y, z) and C(t) (v_x - u_x(z), v_y, v_z) of " << index_.items << " flowing particles every "
+      << every_ << " steps; multiple-tau p = " << msd_.schedule().spec().points << ", m = " << msd_.schedule().spec().combine
+      << ", MSD " << msd_.schedule().spec().levels << " levels decimated, C(t) " << vacf_.schedule().spec().levels
+      << " levels " << (vacf_.schedule().spec().average ? "averaged" : "decimated") << "; u_x(z) in bins of " << bins_.width;
+    return o.str();
+  }
+
+  void sample(const SampleView<Space>& s) override {
+    Kokkos::Profiling::pushRegion("repose::DynamicsObserver");
+    mean_flow(s);
+    signals(s);
+    msd_.push(msd_signal_);
+    vacf_.push(vacf_signal_);
+    ++samples_;
+    Kokkos::Profiling::popRegion();
+  }
+
+  void write(Hdf5File& out) override {
+    write_correlator(out, "/analysis/msd", msd_);
+    write_correlator(out, "/analysis/vacf", vacf_);
+  }
+
+ private:
+  // Mass and x-momentum of the flowing particles per depth bin.
+  void mean_flow(const SampleView<Space>& s) {
+    const auto flow = flow_;
+    const auto x = s.p.x, v = s.p.v;
+    const auto m = s.p.mass;
+    const auto flag = s.p.flag;
+    const DepthBins bins = bins_;
+    Kokkos::deep_copy(flow, 0.0);
+    Kokkos::parallel_for("repose::bin_mean_flow", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
+      if (flag(i) == Frozen) return;
+      const int b = bins.of(x(i, 2));
+      Kokkos::atomic_add(&flow(b, 0), m(i));
+      Kokkos::atomic_add(&flow(b, 1), m(i) * v(i, 0));
+    });
+  }
+
+  void signals(const SampleView<Space>& s) {
+    const auto x = s.p.x, v = s.p.v, origin = origin_, msd = msd_signal_, vacf = vacf_signal_, flow = flow_;
+    const auto image = s.p.image;
+    const auto gid = s.p.gid;
+    const auto item = index_.of_gid;
+    const DepthBins bins = bins_;
+    const double ly = s.box.length(1), dts = dt_sample_;
+    const bool first = samples_ == 0;
+    Kokkos::parallel_for("repose::dynamics_signals", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
+      const int k = item(gid(i));
+      if (k < 0) return;
+      const int b = bins.of(x(i, 2));
+      const double dvx = v(i, 0) - flow(b, 1) / flow(b, 0);
+      const double y = x(i, 1) + image(i, 1) * ly;
+      if (first) { origin(k, 0) = 0.0; origin(k, 1) = y; origin(k, 2) = x(i, 2); }
+      msd(k, 0) = origin(k, 0);          // non-affine x displacement up to this sample
+      msd(k, 1) = y - origin(k, 1);
+      msd(k, 2) = x(i, 2) - origin(k, 2);
+      origin(k, 0) += dvx * dts;         // ... and over the interval that starts now
+      vacf(k, 0) = dvx; vacf(k, 1) = v(i, 1); vacf(k, 2) = v(i, 2);
+    });
+  }
+
+  void write_correlator(Hdf5File& out, const std::string& group, const ParticleCorrelator<Space>& c) const {
+    std::vector<double> t;
+    for (long lag : c.lags()) t.push_back(lag * dt_sample_);
+    const hsize_t n = t.size();
+    out.put(group + "/lag_time", t, {n});
+    out.put(group + "/origins", c.origins(), {n});
+    for (int d = 0; d < 3; ++d) out.put(group + "/" + std::string(1, "xyz"[d]), c.values(d), {n});
+  }
+
+  int every_;
+  double dt_sample_;
+  ItemIndex<Space> index_;
+  DepthBins bins_;
+  ParticleCorrelator<Space> msd_, vacf_;
+  Kokkos::View<double**, memory_space> origin_;  // (item, [x non-affine so far, y0, z0])
+  Kokkos::View<double**, memory_space> msd_signal_, vacf_signal_;
+  Kokkos::View<double**, memory_space> flow_;    // (bin, [mass, x-momentum])
+  long samples_ = 0;
+};
+
+}  // namespace repose

@@ -1,0 +1,63 @@
+#pragma once
+// F(t), the distinct contact force-force time correlation of physics.md, pair-resolved, for the
+// total contact force and its normal part. Contacts are gathered to the host at each sample and
+// correlated there (analysis/PairCorrelator.hpp): the pairs entering and leaving contact make
+// this a sparse problem that a merge on sorted pair keys solves in O(contacts) per lag.
+// Cost per sample: one device-to-host copy of the contact rows, a sort, and about 2p merges.
+#include <sstream>
+
+#include "analysis/AnalysisSpec.hpp"
+#include "analysis/ContactSnapshot.hpp"
+#include "analysis/Observer.hpp"
+#include "analysis/PairCorrelator.hpp"
+
+namespace repose {
+
+template <class Space>
+class ForceCorrelationObserver final : public Observer<Space> {
+ public:
+  ForceCorrelationObserver(const AnalysisSpec& spec, double dt, int n_flowing)
+      : every_(spec.force_every), dt_sample_(spec.force_every * dt), n_flowing_(n_flowing), corr_(spec.force) {}
+
+  int every() const override { return every_; }
+  std::size_t bytes_per_particle() const override { return n_flowing_ ? corr_.bytes() / n_flowing_ : 0; }
+  std::string describe() const override {
+    std::ostringstream o;
+    const auto& s = corr_.schedule().spec();
+    o << "F(t) of the total and normal contact forces, pair-resolved, every " << every_ << " steps; multiple-tau p = "
+      << s.points << ", m = " << s.combine << ", " << s.levels << " levels " << (s.average ? "averaged" : "decimated") << " (host)";
+    return o.str();
+  }
+
+  void sample(const SampleView<Space>& s) override {
+    Kokkos::Profiling::pushRegion("repose::ForceCorrelationObserver");
+    const ContactSnapshot snap = ContactSnapshot::gather(s);
+    PairCorrelator::Sample sample;
+    sample.key.reserve(snap.contacts.size());
+    sample.value.reserve(snap.contacts.size());
+    for (const auto& c : snap.contacts) {
+      sample.key.push_back(c.key);
+      sample.value.push_back({c.force[0], c.force[1], c.force[2], c.normal_force[0], c.normal_force[1], c.normal_force[2]});
+    }
+    corr_.push(std::move(sample));
+    Kokkos::Profiling::popRegion();
+  }
+
+  void write(Hdf5File& out) override {
+    std::vector<double> t;
+    for (long lag : corr_.lags()) t.push_back(lag * dt_sample_);
+    const hsize_t n = t.size();
+    out.put("/analysis/force_correlation/lag_time", t, {n});
+    out.put("/analysis/force_correlation/total", corr_.normalised(0), {n});
+    out.put("/analysis/force_correlation/normal", corr_.normalised(1), {n});
+    out.put("/analysis/force_correlation/origins", corr_.origins(), {n});
+  }
+
+ private:
+  int every_;
+  double dt_sample_;
+  int n_flowing_;
+  PairCorrelator corr_;
+};
+
+}  // namespace repose

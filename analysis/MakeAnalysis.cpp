@@ -1,0 +1,87 @@
+// The analysis stage for every enabled execution space: the observers of an AnalysisSpec, each
+// sampling through the engine's SampleSource on that space.
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "analysis/Analysis.hpp"
+#include "analysis/DynamicsObserver.hpp"
+#include "analysis/ForceCorrelationObserver.hpp"
+#include "analysis/ForceDistributionObserver.hpp"
+#include "analysis/NetworkObserver.hpp"
+#include "analysis/ProfileObserver.hpp"
+
+namespace repose {
+
+namespace {
+
+template <class Space>
+class ObserverSet final : public AnalysisStage {
+ public:
+  ObserverSet(const AnalysisSpec& spec, Engine& engine) {
+    if (!spec.enabled) return;
+    const SampleView<Space> first = source(engine).sample_view();
+    const double dt = engine.setup().dt;
+    if (spec.correlate_every > 0) add(std::make_unique<DynamicsObserver<Space>>(spec, first, dt));
+    if (spec.force_every > 0) add(std::make_unique<ForceCorrelationObserver<Space>>(spec, dt, engine.thermo().n_flowing));
+    if (spec.pf_every > 0) add(std::make_unique<ForceDistributionObserver<Space>>(spec));
+    if (spec.profile_every > 0) add(std::make_unique<ProfileObserver<Space>>(spec, first));
+    if (spec.network_every > 0) add(std::make_unique<NetworkObserver<Space>>(spec.network_every));
+  }
+
+  long next_sample(long step) const override {
+    long next = std::numeric_limits<long>::max();
+    for (const auto& o : observers_) next = std::min(next, (step / o->every() + 1) * o->every());
+    return next;
+  }
+  void sample(Engine& engine) override {
+    const SampleView<Space> view = source(engine).sample_view();
+    for (auto& o : observers_)
+      if (view.step % o->every() == 0) o->sample(view);
+  }
+  void write(Hdf5File& out) override {
+    for (auto& o : observers_) o->write(out);
+  }
+  std::string describe() const override {
+    std::ostringstream s;
+    s << "analysis:";
+    if (observers_.empty()) s << " off";
+    for (const auto& o : observers_) s << "\n  " << o->describe();
+    if (!observers_.empty()) s << "\n  correlator memory: " << bytes_per_particle() << " bytes per flowing particle";
+    return s.str();
+  }
+  std::size_t bytes_per_particle() const override {
+    std::size_t b = 0;
+    for (const auto& o : observers_) b += o->bytes_per_particle();
+    return b;
+  }
+
+ private:
+  static SampleSource<Space>& source(Engine& engine) {
+    auto* s = dynamic_cast<SampleSource<Space>*>(&engine);
+    if (!s) throw std::logic_error("analysis: the engine does not run on " + std::string(Space::name()));
+    return *s;
+  }
+  void add(std::unique_ptr<Observer<Space>> o) { observers_.push_back(std::move(o)); }
+  std::vector<std::unique_ptr<Observer<Space>>> observers_;
+};
+
+}  // namespace
+
+template <class Space>
+std::unique_ptr<AnalysisStage> make_analysis(const AnalysisSpec& spec, Engine& engine) {
+  return std::make_unique<ObserverSet<Space>>(spec, engine);
+}
+
+#ifdef KOKKOS_ENABLE_SERIAL
+template std::unique_ptr<AnalysisStage> make_analysis<Kokkos::Serial>(const AnalysisSpec&, Engine&);
+#endif
+#ifdef KOKKOS_ENABLE_OPENMP
+template std::unique_ptr<AnalysisStage> make_analysis<Kokkos::OpenMP>(const AnalysisSpec&, Engine&);
+#endif
+#ifdef KOKKOS_ENABLE_CUDA
+template std::unique_ptr<AnalysisStage> make_analysis<Kokkos::Cuda>(const AnalysisSpec&, Engine&);
+#endif
+
+}  // namespace repose

@@ -1,0 +1,23 @@
+#pragma once
+// An observer samples the engine every `every()` steps through a SampleView on the engine's own
+// execution space, and writes its results (so far) into the run's HDF5 file when asked.
+#include <cstddef>
+#include <string>
+
+#include "core/Hdf5File.hpp"
+#include "core/SampleView.hpp"
+
+namespace repose {
+
+template <class Space>
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual int every() const = 0;
+  virtual void sample(const SampleView<Space>& view) = 0;
+  virtual void write(Hdf5File& out) = 0;
+  virtual std::string describe() const = 0;
+  virtual std::size_t bytes_per_particle() const { return 0; }
+};
+
+}  // namespace repose

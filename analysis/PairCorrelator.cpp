@@ -1,0 +1,102 @@
+#include "analysis/PairCorrelator.hpp"
+
+#include <utility>
+
+namespace repose {
+
+double PairCorrelator::dot(const Sample& a, const Sample& b, int part) {
+  double s = 0;
+  std::size_t i = 0, j = 0;
+  while (i < a.key.size() && j < b.key.size()) {
+    if (a.key[i] < b.key[j]) ++i;
+    else if (b.key[j] < a.key[i]) ++j;
+    else {
+      for (int d = 0; d < 3; ++d) s += a.value[i][3 * part + d] * b.value[j][3 * part + d];
+      ++i, ++j;
+    }
+  }
+  return s;
+}
+
+void PairCorrelator::accumulate(Sample& into, const Sample& add) {
+  Sample out;
+  out.key.reserve(into.key.size() + add.key.size());
+  out.value.reserve(into.key.size() + add.key.size());
+  std::size_t i = 0, j = 0;
+  while (i < into.key.size() || j < add.key.size()) {
+    const bool take_i = j == add.key.size() || (i < into.key.size() && into.key[i] <= add.key[j]);
+    const bool take_j = i == into.key.size() || (j < add.key.size() && add.key[j] <= into.key[i]);
+    std::array<double, width> v{};
+    if (take_i) for (int d = 0; d < width; ++d) v[d] += into.value[i][d];
+    if (take_j) for (int d = 0; d < width; ++d) v[d] += add.value[j][d];
+    out.key.push_back(take_i ? into.key[i] : add.key[j]);
+    out.value.push_back(v);
+    i += take_i;
+    j += take_j;
+  }
+  into = std::move(out);
+}
+
+void PairCorrelator::push(Sample s) {
+  const int fed = schedule_.levels_fed(), p = schedule_.spec().points, m = schedule_.spec().combine;
+  for (int l = 0; l < fed; ++l) {
+    const long k = schedule_.count_after(l) - 1;
+    Sample next;
+    if (schedule_.spec().average) {
+      if (k % m == 0) pending_[l] = Sample();
+      accumulate(pending_[l], s);
+      if (l + 1 < fed) {
+        next = pending_[l];
+        for (auto& v : next.value) for (double& x : v) x /= m;
+      }
+    } else {
+      if (k % m == 0) pending_[l] = s;
+      if (l + 1 < fed) next = pending_[l];
+    }
+    ring_[std::size_t(l) * p + schedule_.ring(k)] = std::move(s);
+    s = std::move(next);
+  }
+  for (const LagTask& t : schedule_.tasks(fed)) {
+    const Sample& now = ring_[std::size_t(t.level) * p + t.now];
+    const Sample& then = ring_[std::size_t(t.level) * p + t.then];
+    const int slot = t.level * p + t.slot;
+    ++counts_[slot];
+    for (int part = 0; part < 2; ++part) sums_[std::size_t(part) * schedule_.slots() + slot] += dot(now, then, part);
+  }
+  schedule_.advance();
+}
+
+std::vector<long> PairCorrelator::lags() const {
+  std::vector<long> out;
+  const int p = schedule_.spec().points;
+  for (int l = 0; l < schedule_.spec().levels; ++l)
+    for (int j = schedule_.first_slot(l); j < p; ++j)
+      if (counts_[l * p + j] > 0) out.push_back(schedule_.lag(l, j));
+  return out;
+}
+
+std::vector<double> PairCorrelator::normalised(int part) const {
+  std::vector<double> out;
+  const int p = schedule_.spec().points;
+  const std::size_t base = std::size_t(part) * schedule_.slots();
+  const double zero = counts_[0] > 0 ? sums_[base] / counts_[0] : 0.0;
+  for (int l = 0; l < schedule_.spec().levels; ++l)
+    for (int j = schedule_.first_slot(l); j < p; ++j)
+      if (counts_[l * p + j] > 0) out.push_back(zero > 0 ? sums_[base + l * p + j] / counts_[l * p + j] / zero : 0.0);
+  return out;
+}
+
+std::vector<double> PairCorrelator::origins() const {
+  std::vector<double> out;
+  for (long c : counts_) if (c > 0) out.push_back(double(c));
+  return out;
+}
+
+std::size_t PairCorrelator::bytes() const {
+  std::size_t b = 0;
+  for (const auto& s : ring_) b += s.bytes();
+  for (const auto& s : pending_) b += s.bytes();
+  return b;
+}
+
+}  // namespace repose

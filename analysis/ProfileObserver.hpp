@@ -1,0 +1,166 @@
+#pragma once
+// Depth profiles in bins of z, averaged over samples (flowing particles; contacts with the base
+// count in the contact stress):
+//   packing fraction    phi = sum of sphere volumes inside the bin (exact slab volumes) / bin volume
+//   velocity            u = sum m v / sum m;  granular temperature T = (sum m |v|^2 / sum m - |u|^2) / 3
+//   stress (compression positive), sigma = sigma_kinetic + sigma_contact with
+//     sigma_kinetic_ab = (sum m v_a v_b - M u_a u_b) / V_bin, the particle counted in its centre's bin,
+//     sigma_contact_ab = sum over contacts of f_a l_b (f on i from j, l = x_i - x_j) times the
+//                        fraction of the branch vector's z extent inside the bin, / V_bin;
+//   inertial number I = (du_x/dz) d / sqrt(sigma_zz / rho_p) (central differences, d = mean
+//   flowing diameter, rho_p = flowing mass / flowing volume) and mu = |sigma_xz| / sigma_zz.
+#include <Kokkos_Core.hpp>
+#include <cmath>
+#include <sstream>
+
+#include "analysis/AnalysisSpec.hpp"
+#include "analysis/DepthBins.hpp"
+#include "analysis/Observer.hpp"
+#include "core/ThermoReduce.hpp"
+
+namespace repose {
+
+namespace profile {
+enum Field : int { Volume, Mass, Px, Py, Pz, Mv2, Kxx, Kyy, Kzz, Kxz, Kxy, Kyz, C0, Count = C0 + 9 };
+}  // namespace profile
+
+template <class Space>
+class ProfileObserver final : public Observer<Space> {
+ public:
+  ProfileObserver(const AnalysisSpec& spec, const SampleView<Space>& first)
+      : every_(spec.profile_every), bins_(DepthBins::covering(first.p, spec.bin_width)),
+        sums_("profile_sums", bins_.count, profile::Count), area_(first.box.length(0) * first.box.length(1)) {
+    diameter_and_density(first);
+  }
+
+  int every() const override { return every_; }
+  std::string describe() const override {
+    std::ostringstream o;
+    o << "depth profiles in " << bins_.count << " bins of " << bins_.width << " from z = " << bins_.z0 << " every " << every_
+      << " steps: phi, u, T, stress (kinetic + contact), I, mu";
+    return o.str();
+  }
+
+  void sample(const SampleView<Space>& s) override {
+    Kokkos::Profiling::pushRegion("repose::ProfileObserver");
+    particles(s);
+    contacts(s);
+    ++samples_;
+    Kokkos::Profiling::popRegion();
+  }
+
+  void write(Hdf5File& out) override;
+
+ private:
+  void particles(const SampleView<Space>& s) {
+    using namespace profile;
+    const auto sums = sums_;
+    const auto x = s.p.x, v = s.p.v;
+    const auto m = s.p.mass, r = s.p.radius;
+    const auto flag = s.p.flag;
+    const DepthBins bins = bins_;
+    Kokkos::parallel_for("repose::profile_particles", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
+      if (flag(i) == Frozen) return;
+      const double z = x(i, 2), ri = r(i), mi = m(i);
+      for (int b = bins.of(z - ri); b <= bins.of(z + ri); ++b) Kokkos::atomic_add(&sums(b, Volume), bins.sphere_volume_in(b, z, ri));
+      const int b = bins.of(z);
+      const double vx = v(i, 0), vy = v(i, 1), vz = v(i, 2);
+      const double add[] = {mi, mi * vx, mi * vy, mi * vz, mi * (vx * vx + vy * vy + vz * vz),
+                            mi * vx * vx, mi * vy * vy, mi * vz * vz, mi * vx * vz, mi * vx * vy, mi * vy * vz};
+      for (int f = 0; f < 11; ++f) Kokkos::atomic_add(&sums(b, Mass + f), add[f]);
+    });
+  }
+
+  void contacts(const SampleView<Space>& s) {
+    using namespace profile;
+    const auto sums = sums_;
+    const auto x = s.p.x;
+    const auto count = s.list.count;
+    const auto neigh = s.list.neigh;
+    const auto pf = s.stats.pair_force;
+    const DepthBins bins = bins_;
+    const Box box = s.box;
+    Kokkos::parallel_for("repose::profile_contacts", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
+      for (int k = 0; k < count(i); ++k) {
+        if (pf(i, k, 4) == 0.0) continue;
+        const int j = neigh(i, k);
+        Vec3 l{x(i, 0) - x(j, 0), x(i, 1) - x(j, 1), x(i, 2) - x(j, 2)};
+        box.minimum_image(l);
+        const double f[3] = {pf(i, k, 0), pf(i, k, 1), pf(i, k, 2)}, lv[3] = {l.x, l.y, l.z};
+        const double zi = x(i, 2), zj = x(j, 2);
+        const int b0 = bins.of(kmin(zi, zj)), b1 = bins.of(kmax(zi, zj));
+        for (int b = b0; b <= b1; ++b) {
+          const double w = bins.segment_fraction_in(b, zj, zi);
+          if (w > 0)
+            for (int a = 0; a < 3; ++a)
+              for (int c = 0; c < 3; ++c) Kokkos::atomic_add(&sums(b, C0 + 3 * a + c), w * f[a] * lv[c]);
+        }
+      }
+    });
+  }
+
+  void diameter_and_density(const SampleView<Space>& s) {
+    const auto m = s.p.mass, r = s.p.radius;
+    const double mass = sum_flowing(s.p, KOKKOS_LAMBDA(int i) { return m(i); });
+    const double vol = sum_flowing(s.p, KOKKOS_LAMBDA(int i) { return 4.18879020478639098 * r(i) * r(i) * r(i); });
+    const double diam = sum_flowing(s.p, KOKKOS_LAMBDA(int i) { return 2.0 * r(i); });
+    const double n = sum_flowing(s.p, KOKKOS_LAMBDA(int) { return 1.0; });
+    density_ = vol > 0 ? mass / vol : 0.0;
+    diameter_ = n > 0 ? diam / n : 0.0;
+  }
+
+  int every_;
+  DepthBins bins_;
+  Kokkos::View<double**, typename Space::memory_space> sums_;  // (bin, profile::Field)
+  double area_, density_ = 0, diameter_ = 0;
+  long samples_ = 0;
+};
+
+template <class Space>
+void ProfileObserver<Space>::write(Hdf5File& out) {
+  using namespace profile;
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sums_);
+  const int nb = bins_.count;
+  const double vbin = area_ * bins_.width, ns = double(std::max(samples_, 1L));
+  std::vector<double> z(nb), phi(nb), u(3 * nb), temp(nb), sigma(9 * nb), kin(9 * nb), inertial(nb), mu(nb);
+  for (int b = 0; b < nb; ++b) {
+    z[b] = bins_.centre(b);
+    phi[b] = h(b, Volume) / (vbin * ns);
+    const double mass = h(b, Mass);
+    double uu[3] = {0, 0, 0};
+    if (mass > 0) for (int a = 0; a < 3; ++a) uu[a] = h(b, Px + a) / mass;
+    for (int a = 0; a < 3; ++a) u[3 * b + a] = uu[a];
+    temp[b] = mass > 0 ? (h(b, Mv2) / mass - (uu[0] * uu[0] + uu[1] * uu[1] + uu[2] * uu[2])) / 3.0 : 0.0;
+    // Kinetic stress from the accumulated second moments (fluctuations about the mean u).
+    const int diag[3] = {Kxx, Kyy, Kzz};
+    auto mvv = [&](int a, int c) {
+      if (a == c) return h(b, diag[a]);
+      const int lo = a < c ? a : c, hi = a < c ? c : a;
+      return h(b, lo == 0 && hi == 2 ? Kxz : lo == 0 ? Kxy : Kyz);
+    };
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) {
+        kin[9 * b + 3 * a + c] = (mvv(a, c) - mass * uu[a] * uu[c]) / (vbin * ns);
+        sigma[9 * b + 3 * a + c] = kin[9 * b + 3 * a + c] + h(b, C0 + 3 * a + c) / (vbin * ns);
+      }
+  }
+  for (int b = 0; b < nb; ++b) {
+    const int lo = b > 0 ? b - 1 : b, hi = b + 1 < nb ? b + 1 : b;
+    const double shear_rate = hi > lo ? (u[3 * hi] - u[3 * lo]) / ((hi - lo) * bins_.width) : 0.0;
+    const double szz = sigma[9 * b + 8];
+    inertial[b] = szz > 0 ? std::fabs(shear_rate) * diameter_ / std::sqrt(szz / density_) : 0.0;
+    mu[b] = szz > 0 ? std::fabs(sigma[9 * b + 2]) / szz : 0.0;
+  }
+  const hsize_t n = hsize_t(nb);
+  out.put("/analysis/profiles/z", z, {n});
+  out.put("/analysis/profiles/packing_fraction", phi, {n});
+  out.put("/analysis/profiles/velocity", u, {n, 3});
+  out.put("/analysis/profiles/granular_temperature", temp, {n});
+  out.put("/analysis/profiles/stress", sigma, {n, 3, 3});
+  out.put("/analysis/profiles/stress_kinetic", kin, {n, 3, 3});
+  out.put("/analysis/profiles/inertial_number", inertial, {n});
+  out.put("/analysis/profiles/mu", mu, {n});
+  out.put("/analysis/profiles/samples", {ns}, {1});
+}
+
+}  // namespace repose
