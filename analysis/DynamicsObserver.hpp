@@ -52,6 +52,10 @@ class DynamicsObserver final : public Observer<Space> {
     Kokkos::Profiling::popRegion();
   }
 
+  const ParticleCorrelator<Space>& msd() const { return msd_; }
+  const ParticleCorrelator<Space>& vacf() const { return vacf_; }
+  const DepthBins& bins() const { return bins_; }
+
   void write(Hdf5File& out) override {
     write_correlator(out, "/analysis/msd", msd_);
     write_correlator(out, "/analysis/vacf", vacf_);

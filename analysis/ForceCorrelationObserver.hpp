@@ -43,6 +43,8 @@ class ForceCorrelationObserver final : public Observer<Space> {
     Kokkos::Profiling::popRegion();
   }
 
+  const PairCorrelator& correlator() const { return corr_; }
+
   void write(Hdf5File& out) override {
     std::vector<double> t;
     for (long lag : corr_.lags()) t.push_back(lag * dt_sample_);

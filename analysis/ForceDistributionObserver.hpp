@@ -7,6 +7,7 @@
 // pf_max are counted apart, so the histogram's normalisation is exact.
 #include <Kokkos_Core.hpp>
 #include <sstream>
+#include <vector>
 
 #include "analysis/AnalysisSpec.hpp"
 #include "analysis/ContactReductions.hpp"
@@ -42,8 +43,16 @@ class ForceDistributionObserver final : public Observer<Space> {
     Kokkos::Profiling::popRegion();
   }
 
-  void write(Hdf5File& out) override {
+  // Histogram counts of class c (0 overall, 1 high z, 2 low z): [below 0, bins..., above pf_max].
+  std::vector<long> counts(int c) const {
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), counts_);
+    std::vector<long> out(spec_.pf_bins + 2);
+    for (int b = 0; b < spec_.pf_bins + 2; ++b) out[b] = h(c, b);
+    return out;
+  }
+  long configurations(int c) const { return configs_[c]; }
+
+  void write(Hdf5File& out) override {
     const int nb = spec_.pf_bins;
     const double w = spec_.pf_max / nb;
     std::vector<double> f(nb);
@@ -51,14 +60,15 @@ class ForceDistributionObserver final : public Observer<Space> {
     out.put("/analysis/pf/f", f, {hsize_t(nb)});
     const char* names[classes] = {"overall", "high_z", "low_z"};
     for (int c = 0; c < classes; ++c) {
+      const std::vector<long> h = counts(c);
       double total = 0;
-      for (int b = 0; b < nb + 2; ++b) total += double(h(c, b));
+      for (long n : h) total += double(n);
       std::vector<double> p(nb);
-      for (int b = 0; b < nb; ++b) p[b] = total > 0 ? double(h(c, b + 1)) / (total * w) : 0.0;
+      for (int b = 0; b < nb; ++b) p[b] = total > 0 ? double(h[b + 1]) / (total * w) : 0.0;
       const std::string g = std::string("/analysis/pf/") + names[c];
       out.put(g, p, {hsize_t(nb)});
       out.put(g + "_configurations", {double(configs_[c])}, {1});
-      out.put(g + "_contacts_below_zero_and_above_max", {double(h(c, 0)), double(h(c, nb + 1))}, {2});
+      out.put(g + "_contacts_below_zero_and_above_max", {double(h[0]), double(h[nb + 1])}, {2});
     }
   }
 

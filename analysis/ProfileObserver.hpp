@@ -12,6 +12,7 @@
 #include <Kokkos_Core.hpp>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "analysis/AnalysisSpec.hpp"
 #include "analysis/DepthBins.hpp"
@@ -19,6 +20,12 @@
 #include "core/ThermoReduce.hpp"
 
 namespace repose {
+
+// Sample averages per bin; tensors row-major (bin, a, b).
+struct DepthProfiles {
+  long samples = 0;
+  std::vector<double> z, phi, u, temperature, stress, stress_kinetic, inertial, mu;
+};
 
 namespace profile {
 enum Field : int { Volume, Mass, Px, Py, Pz, Mv2, Kxx, Kyy, Kzz, Kxz, Kxy, Kyz, C0, Count = C0 + 9 };
@@ -50,6 +57,8 @@ class ProfileObserver final : public Observer<Space> {
   }
 
   void write(Hdf5File& out) override;
+  DepthProfiles result() const;
+  const DepthBins& bins() const { return bins_; }
 
  private:
   void particles(const SampleView<Space>& s) {
@@ -117,50 +126,54 @@ class ProfileObserver final : public Observer<Space> {
 };
 
 template <class Space>
-void ProfileObserver<Space>::write(Hdf5File& out) {
+DepthProfiles ProfileObserver<Space>::result() const {
   using namespace profile;
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sums_);
   const int nb = bins_.count;
   const double vbin = area_ * bins_.width, ns = double(std::max(samples_, 1L));
-  std::vector<double> z(nb), phi(nb), u(3 * nb), temp(nb), sigma(9 * nb), kin(9 * nb), inertial(nb), mu(nb);
+  DepthProfiles r;
+  r.samples = samples_;
+  r.z.resize(nb); r.phi.resize(nb); r.u.resize(3 * nb); r.temperature.resize(nb);
+  r.stress.resize(9 * nb); r.stress_kinetic.resize(9 * nb); r.inertial.resize(nb); r.mu.resize(nb);
+  const int second[3][3] = {{Kxx, Kxy, Kxz}, {Kxy, Kyy, Kyz}, {Kxz, Kyz, Kzz}};
   for (int b = 0; b < nb; ++b) {
-    z[b] = bins_.centre(b);
-    phi[b] = h(b, Volume) / (vbin * ns);
+    r.z[b] = bins_.centre(b);
+    r.phi[b] = h(b, Volume) / (vbin * ns);
     const double mass = h(b, Mass);
-    double uu[3] = {0, 0, 0};
-    if (mass > 0) for (int a = 0; a < 3; ++a) uu[a] = h(b, Px + a) / mass;
-    for (int a = 0; a < 3; ++a) u[3 * b + a] = uu[a];
-    temp[b] = mass > 0 ? (h(b, Mv2) / mass - (uu[0] * uu[0] + uu[1] * uu[1] + uu[2] * uu[2])) / 3.0 : 0.0;
-    // Kinetic stress from the accumulated second moments (fluctuations about the mean u).
-    const int diag[3] = {Kxx, Kyy, Kzz};
-    auto mvv = [&](int a, int c) {
-      if (a == c) return h(b, diag[a]);
-      const int lo = a < c ? a : c, hi = a < c ? c : a;
-      return h(b, lo == 0 && hi == 2 ? Kxz : lo == 0 ? Kxy : Kyz);
-    };
+    double u[3] = {0, 0, 0};
+    if (mass > 0) for (int a = 0; a < 3; ++a) u[a] = h(b, Px + a) / mass;
+    for (int a = 0; a < 3; ++a) r.u[3 * b + a] = u[a];
+    r.temperature[b] = mass > 0 ? (h(b, Mv2) / mass - (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])) / 3.0 : 0.0;
     for (int a = 0; a < 3; ++a)
       for (int c = 0; c < 3; ++c) {
-        kin[9 * b + 3 * a + c] = (mvv(a, c) - mass * uu[a] * uu[c]) / (vbin * ns);
-        sigma[9 * b + 3 * a + c] = kin[9 * b + 3 * a + c] + h(b, C0 + 3 * a + c) / (vbin * ns);
+        const double kin = (h(b, second[a][c]) - mass * u[a] * u[c]) / (vbin * ns);
+        r.stress_kinetic[9 * b + 3 * a + c] = kin;
+        r.stress[9 * b + 3 * a + c] = kin + h(b, C0 + 3 * a + c) / (vbin * ns);
       }
   }
   for (int b = 0; b < nb; ++b) {
     const int lo = b > 0 ? b - 1 : b, hi = b + 1 < nb ? b + 1 : b;
-    const double shear_rate = hi > lo ? (u[3 * hi] - u[3 * lo]) / ((hi - lo) * bins_.width) : 0.0;
-    const double szz = sigma[9 * b + 8];
-    inertial[b] = szz > 0 ? std::fabs(shear_rate) * diameter_ / std::sqrt(szz / density_) : 0.0;
-    mu[b] = szz > 0 ? std::fabs(sigma[9 * b + 2]) / szz : 0.0;
+    const double shear_rate = (r.u[3 * hi] - r.u[3 * lo]) / ((hi - lo) * bins_.width);
+    const double szz = r.stress[9 * b + 8];
+    r.inertial[b] = szz > 0 ? std::fabs(shear_rate) * diameter_ / std::sqrt(szz / density_) : 0.0;
+    r.mu[b] = szz > 0 ? std::fabs(r.stress[9 * b + 2]) / szz : 0.0;
   }
-  const hsize_t n = hsize_t(nb);
-  out.put("/analysis/profiles/z", z, {n});
-  out.put("/analysis/profiles/packing_fraction", phi, {n});
-  out.put("/analysis/profiles/velocity", u, {n, 3});
-  out.put("/analysis/profiles/granular_temperature", temp, {n});
-  out.put("/analysis/profiles/stress", sigma, {n, 3, 3});
-  out.put("/analysis/profiles/stress_kinetic", kin, {n, 3, 3});
-  out.put("/analysis/profiles/inertial_number", inertial, {n});
-  out.put("/analysis/profiles/mu", mu, {n});
-  out.put("/analysis/profiles/samples", {ns}, {1});
+  return r;
+}
+
+template <class Space>
+void ProfileObserver<Space>::write(Hdf5File& out) {
+  const DepthProfiles r = result();
+  const hsize_t n = r.z.size();
+  out.put("/analysis/profiles/z", r.z, {n});
+  out.put("/analysis/profiles/packing_fraction", r.phi, {n});
+  out.put("/analysis/profiles/velocity", r.u, {n, 3});
+  out.put("/analysis/profiles/granular_temperature", r.temperature, {n});
+  out.put("/analysis/profiles/stress", r.stress, {n, 3, 3});
+  out.put("/analysis/profiles/stress_kinetic", r.stress_kinetic, {n, 3, 3});
+  out.put("/analysis/profiles/inertial_number", r.inertial, {n});
+  out.put("/analysis/profiles/mu", r.mu, {n});
+  out.put("/analysis/profiles/samples", {double(r.samples)}, {1});
 }
 
 }  // namespace repose
