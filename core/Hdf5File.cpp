@@ -90,6 +90,7 @@ void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& d
 }
 
 void Hdf5File::put(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+  ensure_parent(path);  // H5Lexists needs the parent groups
   if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0) {
     const hid_t d = H5Dopen2(file_, path.c_str(), H5P_DEFAULT);
     const hid_t space = H5Dget_space(d);

@@ -22,3 +22,9 @@ endforeach()
 # The `repose` program end to end (run, output, plot, bad input).
 add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_cli PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# The analysis stage gives the same results on every host backend (up to reduction rounding).
+if(Kokkos_ENABLE_SERIAL AND Kokkos_ENABLE_OPENMP)
+  add_test(NAME test_analysis_backends_agree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_backends_agree.sh $<TARGET_FILE:repose>)
+  set_tests_properties(test_analysis_backends_agree PROPERTIES LABELS analysis)
+endif()
