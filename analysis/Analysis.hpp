@@ -4,6 +4,8 @@
 // into the run's HDF5 file as they go (a crash loses at most the last interval).
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "analysis/AnalysisSpec.hpp"
 #include "core/Engine.hpp"
@@ -22,6 +24,8 @@ class AnalysisStage {
   virtual void write(Hdf5File& out) = 0;
   virtual std::string describe() const = 0;
   virtual std::size_t bytes_per_particle() const = 0;
+  // Seconds spent sampling, per observer (name, seconds), for the run log and the benchmark.
+  virtual std::vector<std::pair<std::string, double>> timings() const = 0;
 };
 
 // The stage for an engine made by make_engine<Space>: same execution space, same memory.

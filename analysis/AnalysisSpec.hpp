@@ -12,7 +12,7 @@ struct AnalysisSpec {
   MultipleTauSpec velocity{16, 2, 10, true};      // C(t): block averages (Ramirez et al.)
   MultipleTauSpec displacement{16, 2, 12, false};  // MSD: decimated, unbiased for diffusion
   // Distinct contact force-force correlation F(t) (analysis/ForceCorrelationObserver.hpp).
-  int force_every = 100;
+  int force_every = 200;
   MultipleTauSpec force{16, 2, 6, true};
   // P(f) (analysis/ForceDistributionObserver.hpp): f = f_n / <f_n> of the configuration.
   int pf_every = 1000;

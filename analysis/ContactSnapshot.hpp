@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
+#include <utility>
 #include <vector>
 
 #include "core/SampleView.hpp"
@@ -36,7 +36,7 @@ struct ContactSnapshot {
     const auto pf = Kokkos::create_mirror_view_and_copy(HostSpace(), s.stats.pair_force);
     const auto gid = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.gid);
     const auto x = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.x);
-    ContactSnapshot snap;
+    std::vector<Contact> found;
     for (int i = 0; i < s.p.n; ++i)
       for (int k = 0; k < count(i); ++k) {
         if (pf(i, k, 4) == 0.0) continue;
@@ -54,9 +54,15 @@ struct ContactSnapshot {
           c.normal_force[a] = sign * c.fn * d[a] / r;  // del / r points from j to i
           c.midpoint[a] = x(i, a) - 0.5 * d[a];
         }
-        snap.contacts.push_back(c);
+        found.push_back(c);
       }
-    std::sort(snap.contacts.begin(), snap.contacts.end(), [](const Contact& a, const Contact& b) { return a.key < b.key; });
+    // Sort (key, index) pairs rather than the contacts themselves: a tenth of the bytes to move.
+    std::vector<std::pair<std::uint64_t, int>> order(found.size());
+    for (std::size_t k = 0; k < found.size(); ++k) order[k] = {found[k].key, int(k)};
+    std::sort(order.begin(), order.end());
+    ContactSnapshot snap;
+    snap.contacts.reserve(found.size());
+    for (const auto& o : order) snap.contacts.push_back(found[o.second]);
     return snap;
   }
 };

@@ -33,6 +33,7 @@ class DynamicsObserver final : public Observer<Space> {
   std::size_t bytes_per_particle() const override {
     return msd_.bytes_per_item() + vacf_.bytes_per_item() + sizeof(double) * 3;  // + origins, non-affine x
   }
+  std::string name() const override { return "msd+vacf"; }
   std::string describe() const override {
     std::ostringstream o;
     o << "MSD (x non-affine, y, z) and C(t) (v_x - u_x(z), v_y, v_z) of " << index_.items << " flowing particles every "

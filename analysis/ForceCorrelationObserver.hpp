@@ -21,6 +21,7 @@ class ForceCorrelationObserver final : public Observer<Space> {
 
   int every() const override { return every_; }
   std::size_t bytes_per_particle() const override { return n_flowing_ ? corr_.bytes() / n_flowing_ : 0; }
+  std::string name() const override { return "force_correlation"; }
   std::string describe() const override {
     std::ostringstream o;
     const auto& s = corr_.schedule().spec();
@@ -37,7 +38,8 @@ class ForceCorrelationObserver final : public Observer<Space> {
     sample.value.reserve(snap.contacts.size());
     for (const auto& c : snap.contacts) {
       sample.key.push_back(c.key);
-      sample.value.push_back({c.force[0], c.force[1], c.force[2], c.normal_force[0], c.normal_force[1], c.normal_force[2]});
+      sample.value.push_back({float(c.force[0]), float(c.force[1]), float(c.force[2]), float(c.normal_force[0]),
+                              float(c.normal_force[1]), float(c.normal_force[2])});
     }
     corr_.push(std::move(sample));
     Kokkos::Profiling::popRegion();

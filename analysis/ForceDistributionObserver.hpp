@@ -23,6 +23,7 @@ class ForceDistributionObserver final : public Observer<Space> {
       : spec_(spec), counts_("pf_counts", classes, spec.pf_bins + 2) {}
 
   int every() const override { return spec_.pf_every; }
+  std::string name() const override { return "pf"; }
   std::string describe() const override {
     std::ostringstream o;
     o << "P(f), f = f_n/<f_n> per configuration, " << spec_.pf_bins << " bins on [0, " << spec_.pf_max << "], every "

@@ -1,5 +1,6 @@
 // The analysis stage for every enabled execution space: the observers of an AnalysisSpec, each
 // sampling through the engine's SampleSource on that space.
+#include <chrono>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -37,8 +38,18 @@ class ObserverSet final : public AnalysisStage {
   }
   void sample(Engine& engine) override {
     const SampleView<Space> view = source(engine).sample_view();
-    for (auto& o : observers_)
-      if (view.step % o->every() == 0) o->sample(view);
+    for (std::size_t k = 0; k < observers_.size(); ++k) {
+      if (view.step % observers_[k]->every() != 0) continue;
+      const auto t0 = std::chrono::steady_clock::now();
+      observers_[k]->sample(view);
+      Kokkos::fence();
+      seconds_[k] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  }
+  std::vector<std::pair<std::string, double>> timings() const override {
+    std::vector<std::pair<std::string, double>> out;
+    for (std::size_t k = 0; k < observers_.size(); ++k) out.emplace_back(observers_[k]->name(), seconds_[k]);
+    return out;
   }
   void write(Hdf5File& out) override {
     for (auto& o : observers_) o->write(out);
@@ -63,8 +74,12 @@ class ObserverSet final : public AnalysisStage {
     if (!s) throw std::logic_error("analysis: the engine does not run on " + std::string(Space::name()));
     return *s;
   }
-  void add(std::unique_ptr<Observer<Space>> o) { observers_.push_back(std::move(o)); }
+  void add(std::unique_ptr<Observer<Space>> o) {
+    observers_.push_back(std::move(o));
+    seconds_.push_back(0.0);
+  }
   std::vector<std::unique_ptr<Observer<Space>>> observers_;
+  std::vector<double> seconds_;
 };
 
 }  // namespace

@@ -14,6 +14,7 @@ class NetworkObserver final : public Observer<Space> {
  public:
   explicit NetworkObserver(int every) : every_(every) {}
   int every() const override { return every_; }
+  std::string name() const override { return "network"; }
   std::string describe() const override {
     return "contact network snapshots every " + std::to_string(every_) + " steps";
   }

@@ -16,7 +16,8 @@ class Observer {
   virtual int every() const = 0;
   virtual void sample(const SampleView<Space>& view) = 0;
   virtual void write(Hdf5File& out) = 0;
-  virtual std::string describe() const = 0;
+  virtual std::string name() const = 0;      // short, for timings
+  virtual std::string describe() const = 0;  // one line for the run log
   virtual std::size_t bytes_per_particle() const { return 0; }
 };
 

@@ -11,7 +11,7 @@ double PairCorrelator::dot(const Sample& a, const Sample& b, int part) {
     if (a.key[i] < b.key[j]) ++i;
     else if (b.key[j] < a.key[i]) ++j;
     else {
-      for (int d = 0; d < 3; ++d) s += a.value[i][3 * part + d] * b.value[j][3 * part + d];
+      for (int d = 0; d < 3; ++d) s += double(a.value[i][3 * part + d]) * b.value[j][3 * part + d];
       ++i, ++j;
     }
   }
@@ -26,7 +26,7 @@ void PairCorrelator::accumulate(Sample& into, const Sample& add) {
   while (i < into.key.size() || j < add.key.size()) {
     const bool take_i = j == add.key.size() || (i < into.key.size() && into.key[i] <= add.key[j]);
     const bool take_j = i == into.key.size() || (j < add.key.size() && add.key[j] <= into.key[i]);
-    std::array<double, width> v{};
+    std::array<float, width> v{};
     if (take_i) for (int d = 0; d < width; ++d) v[d] += into.value[i][d];
     if (take_j) for (int d = 0; d < width; ++d) v[d] += add.value[j][d];
     out.key.push_back(take_i ? into.key[i] : add.key[j]);
@@ -47,7 +47,7 @@ void PairCorrelator::push(Sample s) {
       accumulate(pending_[l], s);
       if (l + 1 < fed) {
         next = pending_[l];
-        for (auto& v : next.value) for (double& x : v) x /= m;
+        for (auto& v : next.value) for (float& x : v) x /= float(m);
       }
     } else {
       if (k % m == 0) pending_[l] = s;

@@ -3,7 +3,8 @@
 // a pair out of contact contributing zero (physics.md's F(t)). A sample is the list of contacts
 // sorted by pair key; a block average of m samples is their merged sum over m (absent = 0, so
 // the average is exact in that convention); a correlation is a merge-join on keys. Host memory:
-// each stored sample costs 56 bytes per contact, and levels x points samples are kept.
+// each stored sample costs 32 bytes per contact (forces in single precision, sums in double),
+// and levels x points samples are kept.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -17,8 +18,8 @@ class PairCorrelator {
   static constexpr int width = 6;  // total force (3), normal force (3)
   struct Sample {
     std::vector<std::uint64_t> key;
-    std::vector<std::array<double, width>> value;
-    std::size_t bytes() const { return key.size() * (sizeof(std::uint64_t) + sizeof(double) * width); }
+    std::vector<std::array<float, width>> value;
+    std::size_t bytes() const { return key.size() * (sizeof(std::uint64_t) + sizeof(float) * width); }
   };
 
   explicit PairCorrelator(const MultipleTauSpec& spec)

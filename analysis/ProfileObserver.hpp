@@ -41,6 +41,7 @@ class ProfileObserver final : public Observer<Space> {
   }
 
   int every() const override { return every_; }
+  std::string name() const override { return "profiles"; }
   std::string describe() const override {
     std::ostringstream o;
     o << "depth profiles in " << bins_.count << " bins of " << bins_.width << " from z = " << bins_.z0 << " every " << every_

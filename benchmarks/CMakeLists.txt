@@ -7,3 +7,6 @@ add_executable(bench_chute bench_chute.cpp)
 target_link_libraries(bench_chute PRIVATE repose_core)
 target_compile_definitions(bench_chute PRIVATE REPOSE_LAMMPS="${REPOSE_LAMMPS_EXECUTABLE}"
                            REPOSE_LAMMPS_INPUT="${PROJECT_SOURCE_DIR}/tests/lammps/chute.in")
+
+add_executable(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE repose_core)

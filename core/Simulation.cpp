@@ -159,6 +159,15 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log) {
       summary.last = t;
     }
     summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double analysis_seconds = 0;
+    std::ostringstream timing;
+    for (const auto& [name, sec] : analysis.timings()) {
+      timing << " " << name << " " << std::fixed << std::setprecision(2) << sec << " s;";
+      analysis_seconds += sec;
+    }
+    if (!analysis.timings().empty())
+      log << "analysis time:" << timing.str() << " " << std::setprecision(1)
+          << 100.0 * analysis_seconds / std::max(summary.wall_seconds, 1e-9) << "% of the run\n";
     summary.particle_steps_per_second = engine->thermo().n_flowing * double(c.steps) / std::max(summary.wall_seconds, 1e-9);
     summary.n_particles = scene.particles.n;
     write_final(out, engine->host_state());

@@ -219,8 +219,8 @@ TYPED_TEST(Analysis, ForceCorrelationMatchesBruteForceBelowPoints) {
   bool decorrelated = false;
   for (std::size_t k = 0; k < lags.size() && lags[k] < spec.force.points; ++k) {
     const double expected = correlation(lags[k]) / correlation(0);
-    EXPECT_NEAR(total[k], expected, 1e-9) << "lag " << lags[k];
-    EXPECT_NEAR(normal[k], expected, 1e-9) << "lag " << lags[k];  // frictionless: all force is normal
+    EXPECT_NEAR(total[k], expected, 1e-6) << "lag " << lags[k];  // forces stored in single precision
+    EXPECT_NEAR(normal[k], expected, 1e-6) << "lag " << lags[k];  // frictionless: all force is normal
     decorrelated |= expected < 0.9;
   }
   EXPECT_TRUE(decorrelated) << "the test should see contacts change";
