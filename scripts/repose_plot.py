@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Figures from a Repose run's HDF5 output (PNG and PDF): kinetic energy per flowing particle
 against time (the paper's Fig. 2 for one angle), coordination number z(t) with and without base
-contacts, and the energy ledger. Usage: repose plot OUTPUT.h5 [--out DIR]"""
+contacts, the energy ledger, and from the in-situ analysis (when the run had it): the MSD
+(Fig. 3), C(t) and F(t) (Fig. 4), the contact force network (Fig. 5), P(f) overall and
+conditioned on z (Fig. 6), and the depth profiles with mu(I).
+Usage: repose plot OUTPUT.h5 [--out DIR]"""
 import argparse
 import os
 import sys
@@ -63,6 +66,80 @@ def main():
         ax.set_ylabel(r"energy per flowing particle $[m g d]$")
         ax.legend()
         save(fig, a.out, f"{stem}_energy_ledger")
+        if "analysis" in f:
+            analysis_figures(f["analysis"], a.out, stem)
+
+
+def analysis_figures(an, out, stem):
+    if "msd" in an:
+        m = an["msd"]
+        t = m["lag_time"][1:]
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for c, lab in (("z", r"$\Delta z^2$"), ("y", r"$\Delta y^2$"), ("x", r"$\Delta x^2$ (non-affine)")):
+            ax.loglog(t, m[c][1:], label=lab)
+        ax.set_xlabel(r"$t / \tau$")
+        ax.set_ylabel(r"mean squared displacement $[d^2]$")
+        ax.legend()
+        save(fig, out, f"{stem}_msd")
+    if "vacf" in an or "force_correlation" in an:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        if "vacf" in an:
+            v = an["vacf"]
+            c0 = v["z"][0] if v["z"][0] != 0 else 1.0
+            ax.semilogx(v["lag_time"][1:], v["z"][1:] / c0, label=r"$C(t)/C(0)$, $v_z$")
+        if "force_correlation" in an:
+            fc = an["force_correlation"]
+            ax.semilogx(fc["lag_time"][1:], fc["total"][1:], label=r"$F(t)$ total force")
+            ax.semilogx(fc["lag_time"][1:], fc["normal"][1:], "--", label=r"$F(t)$ normal force")
+        ax.axhline(0, color="gray", lw=0.6)
+        ax.set_xlabel(r"$t / \tau$")
+        ax.set_ylabel("normalised correlation")
+        ax.legend()
+        save(fig, out, f"{stem}_correlations")
+    if "pf" in an:
+        p = an["pf"]
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for c, lab in (("overall", "all configurations"), ("high_z", "high z"), ("low_z", "low z")):
+            if p[c + "_configurations"][0] > 0:
+                ax.semilogy(p["f"][()], p[c][()], label=f"{lab} ({int(p[c + '_configurations'][0])})")
+        ax.set_xlabel(r"$f / \langle f \rangle$")
+        ax.set_ylabel(r"$P(f)$")
+        ax.legend()
+        save(fig, out, f"{stem}_force_distribution")
+    if "profiles" in an:
+        pr = an["profiles"]
+        z = pr["z"][()]
+        fig, axes = plt.subplots(1, 4, figsize=(13, 4), sharey=True)
+        axes[0].plot(pr["packing_fraction"][()], z)
+        axes[0].set_xlabel(r"$\phi$")
+        axes[1].plot(pr["velocity"][:, 0], z)
+        axes[1].set_xlabel(r"$u_x$ $[\sqrt{g d}]$")
+        axes[2].plot(pr["stress"][:, 2, 2], z, label=r"$\sigma_{zz}$")
+        axes[2].plot(pr["stress"][:, 0, 2], z, label=r"$\sigma_{xz}$")
+        axes[2].set_xlabel(r"stress $[m g / d^2]$")
+        axes[2].legend()
+        axes[3].plot(pr["granular_temperature"][()], z)
+        axes[3].set_xlabel(r"$T$ $[m g d]$")
+        axes[0].set_ylabel(r"$z / d$")
+        save(fig, out, f"{stem}_profiles")
+        fig, ax = plt.subplots(figsize=(5, 4))
+        sel = pr["inertial_number"][()] > 0
+        ax.semilogx(pr["inertial_number"][sel], pr["mu"][sel], "o")
+        ax.set_xlabel("inertial number I")
+        ax.set_ylabel(r"$\mu = |\sigma_{xz}| / \sigma_{zz}$")
+        save(fig, out, f"{stem}_mu_of_I")
+    if "network" in an and len(an["network"]) > 0:
+        last = sorted(an["network"], key=lambda k: int(k.split("_")[1]))[-1]
+        nw = an["network"][last]
+        mid, fn = nw["midpoint"][()], nw["normal_force"][()]
+        fig, ax = plt.subplots(figsize=(8, 5))
+        if len(fn):
+            big = fn > fn.mean()
+            ax.scatter(mid[big, 0], mid[big, 2], s=2 + 6 * fn[big] / fn.mean(), c=fn[big], cmap="inferno_r")
+        ax.set_xlabel(r"$x / d$")
+        ax.set_ylabel(r"$z / d$")
+        ax.set_title(f"contacts with f > <f> at {last.replace('_', ' ')}")
+        save(fig, out, f"{stem}_force_network")
 
 
 if __name__ == "__main__":

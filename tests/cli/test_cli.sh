@@ -35,7 +35,7 @@ with h5py.File(sys.argv[1], "r") as f:
     print("output ok:", steps, n, "frozen", frozen)
 PY
 "$repose" plot "$tmp/tiny.h5" --out "$tmp/plots" > /dev/null
-for fig in kinetic_energy coordination energy_ledger; do
+for fig in kinetic_energy coordination energy_ledger msd correlations force_distribution profiles mu_of_I; do
   [[ -s $tmp/plots/tiny_$fig.png && -s $tmp/plots/tiny_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
 done
 printf '[contact]\nmu = "high"\n' > "$tmp/bad.toml"

@@ -279,3 +279,55 @@ TYPED_TEST(Analysis, DisplacementsAndVelocityCorrelationsMatchBruteForceBelowPoi
 }
 
 }  // namespace repose::test
+
+namespace repose::test {
+
+TYPED_TEST(Analysis, StaticPileStressCarriesTheWeightAbove) {
+  // Momentum balance: in a pile at rest, sigma_zz averaged over a bin equals the weight per area
+  // of the flowing particles whose centres lie above each plane of the bin (method of planes),
+  // with the paper's frictional, damped law and the base contacts carrying the load. The pile
+  // still rings a little, so both sides are averaged over 40 samples (2 tau).
+  const Scene& scene = settled_chute();
+  EngineSetup s;
+  s.box = scene.box;
+  s.walls = scene.walls(s.params);
+  s.gravity = {1.0, 0.0};
+  auto engine = make_engine<TypeParam>(s, scene.particles);
+  engine->run(500, true);
+  auto view = [&] { return dynamic_cast<SampleSource<TypeParam>&>(*engine).sample_view(); };
+  AnalysisSpec spec;
+  spec.bin_width = 0.5;
+  ProfileObserver<TypeParam> obs(spec, view());
+  const DepthBins bins = obs.bins();
+  const double area = s.box.length(0) * s.box.length(1);
+  std::vector<double> expected(bins.count);
+  double base_top = -1e9, top = -1e9;
+  const int samples = 40, planes = 100;
+  for (int k = 0; k < samples; ++k) {
+    if (k) engine->run(500, true);
+    obs.sample(view());
+    const HostParticles h = engine->host_state();
+    std::vector<double> z;
+    for (int i = 0; i < h.n; ++i) {
+      if (h.flag(i) == Frozen) base_top = std::max(base_top, h.x(i, 2));
+      else { top = std::max(top, h.x(i, 2)); z.push_back(h.x(i, 2)); ASSERT_DOUBLE_EQ(h.mass(i), h.mass(0)); }
+    }
+    std::sort(z.begin(), z.end());  // unit masses: the weight above z counts the centres above it
+    for (int b = 0; b < bins.count; ++b)
+      for (int q = 0; q < planes; ++q) {
+        const double zq = bins.lo(b) + (q + 0.5) * bins.width / planes;
+        const double above = double(z.end() - std::upper_bound(z.begin(), z.end(), zq));
+        expected[b] += above * h.mass(0) * s.gravity.g / area / (planes * samples);
+      }
+  }
+  const DepthProfiles r = obs.result();
+  int checked = 0;
+  for (int b = 0; b < bins.count; ++b) {
+    if (bins.lo(b) < base_top + 1.0 || bins.lo(b) + bins.width > top - 1.0) continue;
+    EXPECT_NEAR(r.stress[9 * b + 8], expected[b], 0.01 * expected[b] + 0.02) << "bin at z = " << bins.centre(b);
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
+}
+
+}  // namespace repose::test
