@@ -114,6 +114,9 @@ TYPED_TEST(Analysis, CoordinationAndForceDistributionMatchBruteForce) {
     EXPECT_EQ(census_now.base_pairs, fb);
     EXPECT_DOUBLE_EQ(census_now.z_all(), (2 * ff + fb) / n_flowing);
     EXPECT_DOUBLE_EQ(census_now.z_flowing(), 2 * ff / n_flowing);
+    const Thermo th = chute.engine->thermo();  // the /thermo time series counts the same contacts
+    EXPECT_DOUBLE_EQ(th.z_all, (2 * ff + fb) / n_flowing);
+    EXPECT_DOUBLE_EQ(th.z_flowing, 2 * ff / n_flowing);
     pf.sample(view);
     const double z = (2 * ff + fb) / n_flowing, mean = sum / contacts.size();
     const int cls = z > spec.z_high ? 1 : z < spec.z_low ? 2 : 0;
