@@ -114,8 +114,12 @@ TYPED_TEST(Analysis, CoordinationAndForceDistributionMatchBruteForce) {
     EXPECT_EQ(census_now.base_pairs, fb);
     EXPECT_DOUBLE_EQ(census_now.z_all(), (2 * ff + fb) / n_flowing);
     EXPECT_DOUBLE_EQ(census_now.z_flowing(), 2 * ff / n_flowing);
-    const Thermo th = chute.engine->thermo();  // the /thermo time series counts the same contacts
-    EXPECT_DOUBLE_EQ(th.z_all, (2 * ff + fb) / n_flowing);
+    // The /thermo time series counts the same contacts, and contacts with the floor wall as base ones.
+    double floor_contacts = 0;
+    for (int i = 0; i < h.n; ++i)
+      if (h.flag(i) != Frozen && h.x(i, 2) - chute.scene.floor_z < h.radius(i)) ++floor_contacts;
+    const Thermo th = chute.engine->thermo();
+    EXPECT_DOUBLE_EQ(th.z_all, (2 * ff + fb + floor_contacts) / n_flowing);
     EXPECT_DOUBLE_EQ(th.z_flowing, 2 * ff / n_flowing);
     pf.sample(view);
     const double z = (2 * ff + fb) / n_flowing, mean = sum / contacts.size();
