@@ -1,9 +1,11 @@
 add_library(repose_core
   AtomicFile.cpp
   BuildInfo.cpp
+  Checkpoint.cpp
   ChuteScene.cpp
   ConfigReader.cpp
   Hdf5File.cpp
+  Hdf5Reader.cpp
   LammpsData.cpp
   MakeEngine.cpp
   RunConfig.cpp

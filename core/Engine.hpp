@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/EngineSetup.hpp"
+#include "core/EngineState.hpp"
 #include "core/Particles.hpp"
 
 namespace repose {
@@ -17,6 +18,8 @@ class Engine {
   virtual void run(long steps, bool record_contacts = false) = 0;
   virtual Thermo thermo() = 0;
   virtual HostParticles host_state() const = 0;
+  // The whole state for a checkpoint; restore_engine() continues from it bit for bit.
+  virtual EngineState state() const = 0;
   virtual void set_gravity(const Gravity& g) = 0;
   virtual const EngineSetup& setup() const = 0;
   virtual long step() const = 0;
@@ -31,5 +34,11 @@ class Engine {
 template <class Space>
 std::unique_ptr<Engine> make_engine(const EngineSetup& setup, const HostParticles& particles,
                                     std::function<void(const std::string&)> warn = {});
+
+// An engine that continues from a checkpointed state (no force evaluation: the saved forces are
+// the ones the next half-kick needs).
+template <class Space>
+std::unique_ptr<Engine> restore_engine(const EngineSetup& setup, const EngineState& state,
+                                       std::function<void(const std::string&)> warn = {});
 
 }  // namespace repose

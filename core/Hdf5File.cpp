@@ -79,12 +79,25 @@ static void write_array(hid_t file, const std::string& path, hid_t type, const s
   H5Sclose(space);
 }
 
+std::uint64_t dataset_hash(const std::string& name, const void* data, std::size_t bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const unsigned char* p, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ p[k]) * 1099511628211ull;
+  };
+  const std::string n = !name.empty() && name[0] == '/' ? name.substr(1) : name;
+  mix(reinterpret_cast<const unsigned char*>(n.data()), n.size());
+  mix(static_cast<const unsigned char*>(data), bytes);
+  return h;
+}
+
 void Hdf5File::write(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+  hash_ += dataset_hash(path, data.data(), data.size() * sizeof(double));
   ensure_parent(path);
   write_array(file_, path, H5T_NATIVE_DOUBLE, data, shape);
 }
 
 void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& data, const std::vector<hsize_t>& shape) {
+  hash_ += dataset_hash(path, data.data(), data.size() * sizeof(std::int64_t));
   ensure_parent(path);
   write_array(file_, path, H5T_NATIVE_INT64, data, shape);
 }

@@ -29,12 +29,19 @@ class Hdf5File {
   void attribute(const std::string& object, const std::string& name, double value);
   void flush();
   void close();
+  // An order-independent hash of every array written with write(): the sum over datasets of
+  // FNV-1a(name, bytes). Hdf5Reader::content_hash() recomputes it from a file (checkpoints).
+  std::uint64_t content_hash() const { return hash_; }
 
  private:
   hid_t ensure_parent(const std::string& path);
   hid_t file_ = -1;
   std::map<std::string, hid_t> series_;
   std::map<std::string, hsize_t> rows_;
+  std::uint64_t hash_ = 0;
 };
+
+// FNV-1a of a dataset's name (without a leading '/') and its bytes.
+std::uint64_t dataset_hash(const std::string& name, const void* data, std::size_t bytes);
 
 }  // namespace repose

@@ -9,27 +9,42 @@
 namespace repose {
 
 namespace {
-template <class Space, class Law>
-std::unique_ptr<Engine> with_walls(const EngineSetup& s, const HostParticles& p,
+// From fresh particles (HostParticles) or from a checkpoint (EngineState).
+template <class Space, class Law, class Start>
+std::unique_ptr<Engine> with_walls(const EngineSetup& s, const Start& p,
                                    std::function<void(const std::string&)> warn) {
   if (s.walls.empty()) return std::make_unique<SoftSphereEngine<Space, Law, false>>(s, p, warn);
   return std::make_unique<SoftSphereEngine<Space, Law, true>>(s, p, warn);
+}
+
+// The law the setup names, from either kind of start.
+template <class Space, class Start>
+std::unique_ptr<Engine> with_law(const EngineSetup& s, const Start& start, std::function<void(const std::string&)> warn) {
+  if (s.normal_model == "hooke")
+    return s.friction ? with_walls<Space, HookeHistory>(s, start, warn) : with_walls<Space, HookeFrictionless>(s, start, warn);
+  if (s.normal_model == "hertz")
+    return s.friction ? with_walls<Space, HertzHistory>(s, start, warn) : with_walls<Space, HertzFrictionless>(s, start, warn);
+  throw std::invalid_argument("unknown normal contact model '" + s.normal_model + "' (allowed: hooke, hertz)");
 }
 }  // namespace
 
 template <class Space>
 std::unique_ptr<Engine> make_engine(const EngineSetup& s, const HostParticles& p,
                                     std::function<void(const std::string&)> warn) {
-  if (s.normal_model == "hooke")
-    return s.friction ? with_walls<Space, HookeHistory>(s, p, warn) : with_walls<Space, HookeFrictionless>(s, p, warn);
-  if (s.normal_model == "hertz")
-    return s.friction ? with_walls<Space, HertzHistory>(s, p, warn) : with_walls<Space, HertzFrictionless>(s, p, warn);
-  throw std::invalid_argument("unknown normal contact model '" + s.normal_model + "' (allowed: hooke, hertz)");
+  return with_law<Space>(s, p, std::move(warn));
 }
 
-#define REPOSE_INSTANTIATE(SPACE)                                                              \
-  template std::unique_ptr<Engine> make_engine<SPACE>(const EngineSetup&, const HostParticles&, \
-                                                      std::function<void(const std::string&)>);
+template <class Space>
+std::unique_ptr<Engine> restore_engine(const EngineSetup& s, const EngineState& st,
+                                       std::function<void(const std::string&)> warn) {
+  return with_law<Space>(s, st, std::move(warn));
+}
+
+#define REPOSE_INSTANTIATE(SPACE)                                                                       \
+  template std::unique_ptr<Engine> make_engine<SPACE>(const EngineSetup&, const HostParticles&,          \
+                                                      std::function<void(const std::string&)>);          \
+  template std::unique_ptr<Engine> restore_engine<SPACE>(const EngineSetup&, const EngineState&,         \
+                                                         std::function<void(const std::string&)>);
 #ifdef KOKKOS_ENABLE_SERIAL
 REPOSE_INSTANTIATE(Kokkos::Serial)
 #endif

@@ -4,8 +4,10 @@
 #include <Kokkos_Core.hpp>
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
 
 #include "core/ContactLoop.hpp"
+#include "core/ViewIO.hpp"
 #include "core/Engine.hpp"
 #include "core/NumericalError.hpp"
 #include "core/PeriodicWrap.hpp"
@@ -33,6 +35,56 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
     check_time_step(setup, host, warn);
     rebuild();
     compute_forces(false);
+  }
+
+  // Continues from a checkpoint: the saved positions (unwrapped since the last build, as they
+  // were), forces, springs and counters; the list is rebuilt without wrapping and its build
+  // reference restored, so every later rebuild happens at the same step as without the stop.
+  SoftSphereEngine(const EngineSetup& setup, const EngineState& state, std::function<void(const std::string&)> w)
+      : setup_(setup) {
+    if (w) warn = std::move(w);
+    deep_copy_particles(p_, state.particles);
+    list_.skin = setup.skin;
+    list_.with_history = Law::has_history;
+    stats_.resize(p_.n);
+    walls_.count = int(setup.walls.size());
+    for (int k = 0; k < walls_.count; ++k) walls_.wall[k] = setup.walls[k];
+    check_time_step(setup, state.particles, warn);
+    from_vector(stats_.dissipated, state.dissipated, "checkpoint: dissipated");
+    from_vector(stats_.elastic, state.elastic, "checkpoint: elastic");
+    from_vector(stats_.contacts, state.contacts, "checkpoint: contacts");
+    from_vector(stats_.max_overlap, state.max_overlap, "checkpoint: max_overlap");
+    from_vector(stats_.wall_shear, state.wall_shear, "checkpoint: wall_shear");
+    list_.build(p_, setup_.box);
+    Kokkos::deep_copy(p_.x_build, Kokkos::create_mirror_view_and_copy(typename Space::memory_space(), state.particles.x_build));
+    list_.builds = state.builds;
+    if (Law::has_history) restore_history(state);
+    step_ = state.step;
+  }
+
+  EngineState state() const override {
+    EngineState s;
+    s.particles = host_state();
+    s.step = step_;
+    s.builds = list_.builds;
+    s.dissipated = to_vector(stats_.dissipated);
+    s.elastic = to_vector(stats_.elastic);
+    s.contacts = to_vector(stats_.contacts);
+    s.max_overlap = to_vector(stats_.max_overlap);
+    s.wall_shear = to_vector(stats_.wall_shear);
+    if (Law::has_history) {
+      const auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.count);
+      const auto partner = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.partner);
+      const auto shear = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.shear);
+      for (int i = 0; i < p_.n; ++i)
+        for (int k = 0; k < count(i); ++k) {
+          if (shear(i, k, 0) == 0 && shear(i, k, 1) == 0 && shear(i, k, 2) == 0) continue;
+          s.history_pairs.push_back(s.particles.gid(i));
+          s.history_pairs.push_back(partner(i, k));
+          for (int d = 0; d < 3; ++d) s.history_shear.push_back(shear(i, k, d));
+        }
+    }
+    return s;
   }
 
   void run(long steps, bool record_contacts = false) override {
@@ -77,6 +129,30 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
   ContactStats<Space>& stats() { return stats_; }
 
  private:
+  void restore_history(const EngineState& state) {
+    std::unordered_map<std::uint64_t, std::size_t> spring;
+    const auto key = [](std::int64_t a, std::int64_t b) { return std::uint64_t(a) << 32 | std::uint64_t(b); };
+    for (std::size_t e = 0; 2 * e < state.history_pairs.size(); ++e)
+      spring[key(state.history_pairs[2 * e], state.history_pairs[2 * e + 1])] = e;
+    const auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.count);
+    const auto partner = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.partner);
+    const auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
+    auto shear = Kokkos::create_mirror_view(list_.shear);
+    Kokkos::deep_copy(shear, 0.0);
+    std::size_t found = 0;
+    for (int i = 0; i < p_.n; ++i)
+      for (int k = 0; k < count(i); ++k) {
+        const auto it = spring.find(key(gid(i), partner(i, k)));
+        if (it == spring.end()) continue;
+        for (int d = 0; d < 3; ++d) shear(i, k, d) = state.history_shear[3 * it->second + d];
+        ++found;
+      }
+    if (found != spring.size())
+      throw std::runtime_error("checkpoint: " + std::to_string(spring.size() - found) +
+                               " tangential springs belong to pairs that are not neighbours (inconsistent checkpoint)");
+    Kokkos::deep_copy(list_.shear, shear);
+  }
+
   void rebuild() {
     wrap_periodic(p_, setup_.box);
     if (setup_.sort_every > 0 && list_.builds % setup_.sort_every == 0) sort_spatially(p_, stats_, list_, setup_.box);

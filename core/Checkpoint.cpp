@@ -1,0 +1,132 @@
+#include "core/Checkpoint.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "core/AtomicFile.hpp"
+#include "core/BuildInfo.hpp"
+
+namespace repose {
+
+namespace {
+
+constexpr const char* checkpoint_format = "repose-checkpoint-1";
+
+std::vector<double> flat3(const HostParticles::View<double* [3]>& v) {
+  std::vector<double> out(3 * v.extent(0));
+  for (std::size_t i = 0; i < v.extent(0); ++i)
+    for (int d = 0; d < 3; ++d) out[3 * i + d] = v(i, d);
+  return out;
+}
+
+void unflat3(const Hdf5Reader& in, const std::string& name, const HostParticles::View<double* [3]>& v) {
+  const auto x = in.doubles(name);
+  if (x.size() != 3 * v.extent(0)) throw std::runtime_error(in.path() + ": " + name + " has the wrong size");
+  for (std::size_t i = 0; i < v.extent(0); ++i)
+    for (int d = 0; d < 3; ++d) v(i, d) = x[3 * i + d];
+}
+
+std::string hex(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void write_particles(Hdf5File& out, const HostParticles& p) {
+  const hsize_t n = hsize_t(p.n);
+  out.write("/engine/x", flat3(p.x), {n, 3});
+  out.write("/engine/v", flat3(p.v), {n, 3});
+  out.write("/engine/omega", flat3(p.omega), {n, 3});
+  out.write("/engine/f", flat3(p.f), {n, 3});
+  out.write("/engine/torque", flat3(p.torque), {n, 3});
+  out.write("/engine/x_build", flat3(p.x_build), {n, 3});
+  std::vector<std::int64_t> image(2 * n), gid(n), flag(n);
+  std::vector<double> radius(n), mass(n);
+  for (int i = 0; i < p.n; ++i) {
+    image[2 * i] = p.image(i, 0); image[2 * i + 1] = p.image(i, 1);
+    gid[i] = p.gid(i); flag[i] = p.flag(i); radius[i] = p.radius(i); mass[i] = p.mass(i);
+  }
+  out.write("/engine/image", image, {n, 2});
+  out.write("/engine/gid", gid, {n});
+  out.write("/engine/flag", flag, {n});
+  out.write("/engine/radius", radius, {n});
+  out.write("/engine/mass", mass, {n});
+}
+
+HostParticles read_particles(const Hdf5Reader& in) {
+  const auto gid = in.integers("/engine/gid");
+  HostParticles p(int(gid.size()));
+  unflat3(in, "/engine/x", p.x); unflat3(in, "/engine/v", p.v); unflat3(in, "/engine/omega", p.omega);
+  unflat3(in, "/engine/f", p.f); unflat3(in, "/engine/torque", p.torque); unflat3(in, "/engine/x_build", p.x_build);
+  const auto image = in.integers("/engine/image"), flag = in.integers("/engine/flag");
+  const auto radius = in.doubles("/engine/radius"), mass = in.doubles("/engine/mass");
+  if (image.size() != 2 * gid.size() || flag.size() != gid.size() || radius.size() != gid.size() || mass.size() != gid.size())
+    throw std::runtime_error(in.path() + ": the particle arrays disagree in length");
+  for (int i = 0; i < p.n; ++i) {
+    p.image(i, 0) = int(image[2 * i]); p.image(i, 1) = int(image[2 * i + 1]);
+    p.gid(i) = gid[i]; p.flag(i) = std::uint8_t(flag[i]); p.radius(i) = radius[i]; p.mass(i) = mass[i];
+  }
+  return p;
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Checkpoint& c, const std::function<void(Hdf5File&)>& extra) {
+  write_atomically(path, [&](const std::string& tmp) {
+    Hdf5File out(tmp);
+    const EngineState& s = c.state;
+    write_particles(out, s.particles);
+    const hsize_t n = hsize_t(s.particles.n);
+    out.write("/engine/counters", std::vector<std::int64_t>{s.step, s.builds}, {2});
+    out.write("/engine/dissipated", s.dissipated, {n, 3});
+    out.write("/engine/elastic", s.elastic, {n, 2});
+    out.write("/engine/contacts", s.contacts, {n, 3});
+    out.write("/engine/max_overlap", s.max_overlap, {n});
+    out.write("/engine/wall_shear", s.wall_shear, {hsize_t(s.wall_shear.size())});
+    out.write("/engine/history_pairs", s.history_pairs, {hsize_t(s.history_pairs.size() / 2), 2});
+    out.write("/engine/history_shear", s.history_shear, {hsize_t(s.history_shear.size() / 3), 3});
+    std::vector<double> rows;
+    for (const auto& r : c.thermo) rows.insert(rows.end(), r.begin(), r.end());
+    out.write("/thermo_rows", rows, {hsize_t(c.thermo.size()), hsize_t(c.thermo.empty() ? 0 : c.thermo[0].size())});
+    if (extra) extra(out);
+    out.attribute("/", "format", checkpoint_format);
+    out.attribute("/", "config", c.config);
+    out.attribute("/", "repose_version", build_info().version);
+    out.attribute("/", "content_hash", hex(out.content_hash()));
+    out.close();
+  });
+}
+
+Checkpoint read_checkpoint(const std::string& path, const std::function<void(const Hdf5Reader&)>& extra) {
+  const Hdf5Reader in(path);
+  std::string f;
+  try { f = in.attribute("/", "format"); } catch (const std::exception&) {}
+  if (f != checkpoint_format)
+    throw std::runtime_error(path + ": not a Repose checkpoint (format '" + f + "', expected '" + checkpoint_format + "')");
+  const std::string expected = in.attribute("/", "content_hash"), found = hex(in.content_hash());
+  if (expected != found)
+    throw std::runtime_error(path + ": checkpoint is corrupt (content hash " + found + ", written as " + expected + ")");
+  Checkpoint c;
+  c.config = in.attribute("/", "config");
+  EngineState& s = c.state;
+  s.particles = read_particles(in);
+  const auto counters = in.integers("/engine/counters");
+  if (counters.size() != 2) throw std::runtime_error(path + ": /engine/counters has the wrong size");
+  s.step = counters[0];
+  s.builds = int(counters[1]);
+  s.dissipated = in.doubles("/engine/dissipated");
+  s.elastic = in.doubles("/engine/elastic");
+  s.contacts = in.doubles("/engine/contacts");
+  s.max_overlap = in.doubles("/engine/max_overlap");
+  s.wall_shear = in.doubles("/engine/wall_shear");
+  s.history_pairs = in.integers("/engine/history_pairs");
+  s.history_shear = in.doubles("/engine/history_shear");
+  const auto shape = in.shape("/thermo_rows");
+  const auto rows = in.doubles("/thermo_rows");
+  for (hsize_t r = 0; shape.size() == 2 && r < shape[0]; ++r)
+    c.thermo.emplace_back(rows.begin() + r * shape[1], rows.begin() + (r + 1) * shape[1]);
+  if (extra) extra(in);
+  return c;
+}
+
+}  // namespace repose

@@ -1,0 +1,29 @@
+#pragma once
+// Checkpoints: one HDF5 file holding everything an exact continuation needs — the engine state
+// (core/EngineState.hpp), the effective configuration, the /thermo rows so far, and whatever the
+// caller adds (the analysis stage's correlators). Written atomically (temporary file, fsync,
+// rename), so a kill at any moment leaves the previous checkpoint intact; a content hash over
+// every dataset makes a corrupt or truncated file fail to load with a message, never load wrong.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/EngineState.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Hdf5Reader.hpp"
+
+namespace repose {
+
+struct Checkpoint {
+  EngineState state;
+  std::string config;                       // the effective configuration (TOML) of the run
+  std::vector<std::vector<double>> thermo;  // the /thermo rows written so far
+};
+
+void write_checkpoint(const std::string& path, const Checkpoint& c, const std::function<void(Hdf5File&)>& extra = {});
+
+// Throws std::runtime_error naming the file and what is wrong with it. `extra` reads what the
+// writer's `extra` added.
+Checkpoint read_checkpoint(const std::string& path, const std::function<void(const Hdf5Reader&)>& extra = {});
+
+}  // namespace repose

@@ -1,0 +1,108 @@
+#include "core/Hdf5Reader.hpp"
+
+#include <stdexcept>
+
+#include "core/Hdf5File.hpp"
+
+namespace repose {
+
+Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
+  H5E_BEGIN_TRY { file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT); } H5E_END_TRY;
+  if (file_ < 0) throw std::runtime_error(path + ": not a readable HDF5 file (missing, truncated or corrupt)");
+}
+
+Hdf5Reader::~Hdf5Reader() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+bool Hdf5Reader::has(const std::string& object) const {
+  // Checks each component, as H5Lexists requires the parents to exist.
+  for (std::size_t slash = object.find('/', 1);; slash = object.find('/', slash + 1)) {
+    const std::string part = object.substr(0, slash);
+    htri_t e;
+    H5E_BEGIN_TRY { e = H5Lexists(file_, part.c_str(), H5P_DEFAULT); } H5E_END_TRY;
+    if (e <= 0) return false;
+    if (slash == std::string::npos) return true;
+  }
+}
+
+std::vector<hsize_t> Hdf5Reader::shape(const std::string& dataset) const {
+  if (!has(dataset)) throw std::runtime_error(path_ + ": missing dataset " + dataset);
+  const hid_t d = H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT);
+  const hid_t space = H5Dget_space(d);
+  std::vector<hsize_t> dims(std::max(0, H5Sget_simple_extent_ndims(space)));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  H5Sclose(space);
+  H5Dclose(d);
+  return dims;
+}
+
+template <class T>
+std::vector<T> Hdf5Reader::read(const std::string& dataset, hid_t type) const {
+  std::size_t n = 1;
+  for (hsize_t d : shape(dataset)) n *= d;
+  std::vector<T> out(n);
+  const hid_t d = H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT);
+  herr_t status;
+  H5E_BEGIN_TRY { status = n ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) : 0; } H5E_END_TRY;
+  H5Dclose(d);
+  if (status < 0) throw std::runtime_error(path_ + ": cannot read dataset " + dataset + " (corrupt file?)");
+  return out;
+}
+
+std::vector<double> Hdf5Reader::doubles(const std::string& dataset) const { return read<double>(dataset, H5T_NATIVE_DOUBLE); }
+std::vector<std::int64_t> Hdf5Reader::integers(const std::string& dataset) const { return read<std::int64_t>(dataset, H5T_NATIVE_INT64); }
+
+std::string Hdf5Reader::attribute(const std::string& object, const std::string& name) const {
+  hid_t a;
+  H5E_BEGIN_TRY { a = H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT); } H5E_END_TRY;
+  if (a < 0) throw std::runtime_error(path_ + ": missing attribute " + object + "@" + name);
+  const hid_t type = H5Aget_type(a);
+  const std::size_t size = H5Tget_size(type);
+  std::string value(size, '\0');
+  const hid_t mem = H5Tcopy(H5T_C_S1);
+  H5Tset_size(mem, size);
+  const herr_t status = H5Aread(a, mem, value.data());
+  H5Tclose(mem);
+  H5Tclose(type);
+  H5Aclose(a);
+  if (status < 0) throw std::runtime_error(path_ + ": cannot read attribute " + object + "@" + name);
+  value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
+  return value;
+}
+
+std::uint64_t Hdf5Reader::content_hash() const {
+  struct Visit { const Hdf5Reader* self; std::uint64_t hash = 0; bool failed = false; } v{this};
+  auto cb = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+    auto& v = *static_cast<Visit*>(data);
+    const hid_t o = H5Oopen(v.self->file_, name, H5P_DEFAULT);
+    if (o < 0) { v.failed = true; return -1; }
+    const bool dataset = H5Iget_type(o) == H5I_DATASET;
+    H5Oclose(o);
+    if (!dataset) return 0;
+    try {
+      const hid_t d = H5Dopen2(v.self->file_, name, H5P_DEFAULT);
+      const hid_t t = H5Dget_type(d);
+      const bool integer = H5Tget_class(t) == H5T_INTEGER;
+      H5Tclose(t);
+      H5Dclose(d);
+      if (integer) {
+        const auto x = v.self->integers(name);
+        v.hash += dataset_hash(name, x.data(), x.size() * sizeof(std::int64_t));
+      } else {
+        const auto x = v.self->doubles(name);
+        v.hash += dataset_hash(name, x.data(), x.size() * sizeof(double));
+      }
+    } catch (...) {
+      v.failed = true;
+      return -1;
+    }
+    return 0;
+  };
+  herr_t status;
+  H5E_BEGIN_TRY { status = H5Lvisit(file_, H5_INDEX_NAME, H5_ITER_NATIVE, cb, &v); } H5E_END_TRY;
+  if (status < 0 || v.failed) throw std::runtime_error(path_ + ": cannot read every dataset (corrupt file?)");
+  return v.hash;
+}
+
+}  // namespace repose
