@@ -10,6 +10,7 @@
 #include "analysis/AnalysisSpec.hpp"
 #include "core/Engine.hpp"
 #include "core/Hdf5File.hpp"
+#include "core/Hdf5Reader.hpp"
 
 namespace repose {
 
@@ -24,6 +25,9 @@ class AnalysisStage {
   virtual void write(Hdf5File& out) = 0;
   virtual std::string describe() const = 0;
   virtual std::size_t bytes_per_particle() const = 0;
+  // Every observer's state into a checkpoint (/analysis_state/NAME), and back.
+  virtual void save(Hdf5File& out) const = 0;
+  virtual void load(const Hdf5Reader& in) = 0;
   // Seconds spent sampling, per observer (name, seconds), for the run log and the benchmark.
   virtual std::vector<std::pair<std::string, double>> timings() const = 0;
 };

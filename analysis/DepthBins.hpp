@@ -3,6 +3,7 @@
 // last bin are counted in it (a saltating particle far above the flow lands in the top bin).
 #include <Kokkos_Core.hpp>
 #include <cmath>
+#include <vector>
 
 #include "core/Particles.hpp"
 #include "core/Vec3.hpp"
@@ -25,6 +26,17 @@ struct DepthBins {
     b.width = width;
     b.z0 = std::floor((lo - 1.0) / width) * width;  // room for the spheres' lower halves
     b.count = int(std::ceil((1.5 * (hi - b.z0) + 2.0) / width));  // room for a dilating flow
+    return b;
+  }
+
+  // As three numbers, for checkpoints: the bins are fixed by the particles at the start of a run,
+  // so a continuation must take them from the checkpoint, not from its own first state.
+  std::vector<double> as_vector() const { return {z0, width, double(count)}; }
+  static DepthBins from_vector(const std::vector<double>& v) {
+    DepthBins b;
+    b.z0 = v.at(0);
+    b.width = v.at(1);
+    b.count = int(v.at(2));
     return b;
   }
 

@@ -57,6 +57,22 @@ class DynamicsObserver final : public Observer<Space> {
   const ParticleCorrelator<Space>& vacf() const { return vacf_; }
   const DepthBins& bins() const { return bins_; }
 
+  void save(Hdf5File& out, const std::string& g) const override {
+    msd_.save(out, g + "/msd");
+    vacf_.save(out, g + "/vacf");
+    out.write(g + "/origin", to_vector(origin_), shape_of(origin_));
+    out.write(g + "/bins", bins_.as_vector(), {3});
+    out.write(g + "/samples", std::vector<std::int64_t>{samples_}, {1});
+  }
+  void load(const Hdf5Reader& in, const std::string& g) override {
+    msd_.load(in, g + "/msd");
+    vacf_.load(in, g + "/vacf");
+    from_vector(origin_, in.doubles(g + "/origin"), in.path() + ": " + g + "/origin");
+    bins_ = DepthBins::from_vector(in.doubles(g + "/bins"));
+    flow_ = decltype(flow_)("bin_flow", bins_.count, 2);
+    samples_ = in.integers(g + "/samples").at(0);
+  }
+
   void write(Hdf5File& out) override {
     write_correlator(out, "/analysis/msd", msd_);
     write_correlator(out, "/analysis/vacf", vacf_);

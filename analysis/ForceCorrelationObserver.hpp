@@ -46,6 +46,8 @@ class ForceCorrelationObserver final : public Observer<Space> {
   }
 
   const PairCorrelator& correlator() const { return corr_; }
+  void save(Hdf5File& out, const std::string& g) const override { corr_.save(out, g); }
+  void load(const Hdf5Reader& in, const std::string& g) override { corr_.load(in, g); }
 
   void write(Hdf5File& out) override {
     std::vector<double> t;

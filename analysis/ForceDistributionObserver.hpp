@@ -12,6 +12,7 @@
 #include "analysis/AnalysisSpec.hpp"
 #include "analysis/ContactReductions.hpp"
 #include "analysis/Observer.hpp"
+#include "core/ViewIO.hpp"
 
 namespace repose {
 
@@ -52,6 +53,16 @@ class ForceDistributionObserver final : public Observer<Space> {
     return out;
   }
   long configurations(int c) const { return configs_[c]; }
+
+  void save(Hdf5File& out, const std::string& g) const override {
+    out.write(g + "/counts", to_vector(counts_), shape_of(counts_));
+    out.write(g + "/configurations", std::vector<std::int64_t>(configs_, configs_ + classes), {classes});
+  }
+  void load(const Hdf5Reader& in, const std::string& g) override {
+    from_vector(counts_, in.doubles(g + "/counts"), in.path() + ": " + g + "/counts");
+    const auto c = in.integers(g + "/configurations");
+    for (int k = 0; k < classes; ++k) configs_[k] = c.at(k);
+  }
 
   void write(Hdf5File& out) override {
     const int nb = spec_.pf_bins;

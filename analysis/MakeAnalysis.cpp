@@ -54,6 +54,17 @@ class ObserverSet final : public AnalysisStage {
   void write(Hdf5File& out) override {
     for (auto& o : observers_) o->write(out);
   }
+  void save(Hdf5File& out) const override {
+    for (const auto& o : observers_) o->save(out, "/analysis_state/" + o->name());
+  }
+  void load(const Hdf5Reader& in) override {
+    for (const auto& o : observers_) {
+      const std::string g = "/analysis_state/" + o->name();
+      if (!in.has(g)) throw std::runtime_error(in.path() + ": the checkpoint has no state for the observer '" + o->name() +
+                                               "' (was it written with other [analysis] settings?)");
+      o->load(in, g);
+    }
+  }
   std::string describe() const override {
     std::ostringstream s;
     s << "analysis:";

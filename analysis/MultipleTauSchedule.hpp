@@ -59,6 +59,7 @@ class MultipleTauSchedule {
     return out;
   }
   void advance() { ++samples_; }
+  void restore(long samples) { samples_ = samples; }  // from a checkpoint
 
   int first_slot(int l) const { return l == 0 ? 0 : spec_.points / spec_.combine; }
   long lag(int l, int j) const { return long(j) * stride_[l]; }

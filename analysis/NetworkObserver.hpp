@@ -32,6 +32,10 @@ class NetworkObserver final : public Observer<Space> {
     pending_.push_back(std::move(f));
   }
 
+  // Frames wait only until the next write, which precedes every checkpoint: nothing to save.
+  void save(Hdf5File& out, const std::string& g) const override { out.write(g + "/pending_frames", std::vector<std::int64_t>{std::int64_t(pending_.size())}, {1}); }
+  void load(const Hdf5Reader&, const std::string&) override {}
+
   // Frames are written once (the write after they were taken) and then dropped from memory.
   void write(Hdf5File& out) override {
     for (const Frame& f : pending_) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/Hdf5File.hpp"
+#include "core/Hdf5Reader.hpp"
 #include "core/SampleView.hpp"
 
 namespace repose {
@@ -19,6 +20,9 @@ class Observer {
   virtual std::string name() const = 0;      // short, for timings
   virtual std::string describe() const = 0;  // one line for the run log
   virtual std::size_t bytes_per_particle() const { return 0; }
+  // The observer's whole state under `group` of a checkpoint, and back (an exact continuation).
+  virtual void save(Hdf5File& out, const std::string& group) const = 0;
+  virtual void load(const Hdf5Reader& in, const std::string& group) = 0;
 };
 
 }  // namespace repose

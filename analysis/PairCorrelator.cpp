@@ -1,5 +1,6 @@
 #include "analysis/PairCorrelator.hpp"
 
+#include <stdexcept>
 #include <utility>
 
 namespace repose {
@@ -90,6 +91,46 @@ std::vector<double> PairCorrelator::origins() const {
   std::vector<double> out;
   for (long c : counts_) if (c > 0) out.push_back(double(c));
   return out;
+}
+
+// The stored samples (ring, then pending) concatenated, with their lengths.
+void PairCorrelator::save(Hdf5File& out, const std::string& g) const {
+  std::vector<std::int64_t> lengths, keys;
+  std::vector<double> values;
+  for (const auto* set : {&ring_, &pending_})
+    for (const Sample& s : *set) {
+      lengths.push_back(std::int64_t(s.key.size()));
+      keys.insert(keys.end(), s.key.begin(), s.key.end());
+      for (const auto& v : s.value) values.insert(values.end(), v.begin(), v.end());
+    }
+  out.write(g + "/lengths", lengths, {hsize_t(lengths.size())});
+  out.write(g + "/keys", keys, {hsize_t(keys.size())});
+  out.write(g + "/values", values, {hsize_t(values.size() / width), hsize_t(width)});
+  out.write(g + "/sums", sums_, {hsize_t(sums_.size())});
+  out.write(g + "/counts", std::vector<std::int64_t>(counts_.begin(), counts_.end()), {hsize_t(counts_.size())});
+  out.write(g + "/samples", std::vector<std::int64_t>{schedule_.samples()}, {1});
+}
+
+void PairCorrelator::load(const Hdf5Reader& in, const std::string& g) {
+  const auto lengths = in.integers(g + "/lengths"), keys = in.integers(g + "/keys"), counts = in.integers(g + "/counts");
+  const auto values = in.doubles(g + "/values"), sums = in.doubles(g + "/sums");
+  if (lengths.size() != ring_.size() + pending_.size() || sums.size() != sums_.size() || counts.size() != counts_.size() ||
+      values.size() != keys.size() * width)
+    throw std::runtime_error(in.path() + ": " + g + " was written with other correlator parameters");
+  std::size_t at = 0, n = 0;
+  for (auto* set : {&ring_, &pending_})
+    for (Sample& s : *set) {
+      const std::size_t len = std::size_t(lengths[n++]);
+      if (at + len > keys.size()) throw std::runtime_error(in.path() + ": " + g + " is inconsistent");
+      s.key.assign(keys.begin() + at, keys.begin() + at + len);
+      s.value.resize(len);
+      for (std::size_t c = 0; c < len; ++c)
+        for (int d = 0; d < width; ++d) s.value[c][d] = float(values[(at + c) * width + d]);
+      at += len;
+    }
+  sums_ = sums;
+  counts_.assign(counts.begin(), counts.end());
+  schedule_.restore(in.integers(g + "/samples").at(0));
 }
 
 std::size_t PairCorrelator::bytes() const {

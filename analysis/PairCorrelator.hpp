@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "analysis/MultipleTauSchedule.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Hdf5Reader.hpp"
 
 namespace repose {
 
@@ -34,6 +36,8 @@ class PairCorrelator {
   std::vector<double> normalised(int part) const;
   std::vector<double> origins() const;
   std::size_t bytes() const;
+  void save(Hdf5File& out, const std::string& group) const;
+  void load(const Hdf5Reader& in, const std::string& group);
 
  private:
   static double dot(const Sample& a, const Sample& b, int part);

@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "analysis/MultipleTauSchedule.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Hdf5Reader.hpp"
+#include "core/ViewIO.hpp"
 
 namespace repose {
 
@@ -48,6 +51,25 @@ class ParticleCorrelator {
     return collect<double>([&](int, int, int s) { return sums_[std::size_t(c) * schedule_.slots() + s] / (double(counts_[s]) * items_); }, c);
   }
   std::vector<double> origins() const { return collect<double>([&](int, int, int s) { return double(counts_[s]); }, 0); }
+
+  void save(Hdf5File& out, const std::string& g) const {
+    out.write(g + "/values", to_vector(values_), shape_of(values_));
+    out.write(g + "/pending", to_vector(pending_), shape_of(pending_));
+    out.write(g + "/sums", sums_, {hsize_t(sums_.size())});
+    out.write(g + "/counts", std::vector<std::int64_t>(counts_.begin(), counts_.end()), {hsize_t(counts_.size())});
+    out.write(g + "/samples", std::vector<std::int64_t>{schedule_.samples()}, {1});
+  }
+  void load(const Hdf5Reader& in, const std::string& g) {
+    from_vector(values_, in.doubles(g + "/values"), in.path() + ": " + g + "/values");
+    from_vector(pending_, in.doubles(g + "/pending"), in.path() + ": " + g + "/pending");
+    const auto sums = in.doubles(g + "/sums");
+    const auto counts = in.integers(g + "/counts");
+    if (sums.size() != sums_.size() || counts.size() != counts_.size())
+      throw std::runtime_error(in.path() + ": " + g + " was written with other correlator parameters");
+    sums_ = sums;
+    counts_.assign(counts.begin(), counts.end());
+    schedule_.restore(in.integers(g + "/samples").at(0));
+  }
 
  private:
   // Pushes the new sample through the levels it feeds: level l + 1 gets the mean (or the first)

@@ -18,6 +18,7 @@
 #include "analysis/DepthBins.hpp"
 #include "analysis/Observer.hpp"
 #include "core/ThermoReduce.hpp"
+#include "core/ViewIO.hpp"
 
 namespace repose {
 
@@ -58,6 +59,17 @@ class ProfileObserver final : public Observer<Space> {
   }
 
   void write(Hdf5File& out) override;
+  void save(Hdf5File& out, const std::string& g) const override {
+    out.write(g + "/bins", bins_.as_vector(), {3});
+    out.write(g + "/sums", to_vector(sums_), shape_of(sums_));
+    out.write(g + "/samples", std::vector<std::int64_t>{samples_}, {1});
+  }
+  void load(const Hdf5Reader& in, const std::string& g) override {
+    bins_ = DepthBins::from_vector(in.doubles(g + "/bins"));
+    sums_ = decltype(sums_)("profile_sums", bins_.count, profile::Count);
+    from_vector(sums_, in.doubles(g + "/sums"), in.path() + ": " + g + "/sums");
+    samples_ = in.integers(g + "/samples").at(0);
+  }
   DepthProfiles result() const;
   const DepthBins& bins() const { return bins_; }
 

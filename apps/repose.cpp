@@ -12,10 +12,10 @@
 
 namespace {
 
-int run_command(const std::string& config, const std::vector<std::string>& overrides) {
+int run_command(const std::string& config, const std::vector<std::string>& overrides, bool resume) {
   try {
     const repose::RunConfig c = repose::load_config(config, overrides);
-    repose::run_simulation(c, std::cout);
+    repose::run_simulation(c, std::cout, resume);
     return 0;
   } catch (const repose::ConfigError& e) {
     std::cerr << "repose: configuration error: " << e.what() << "\n";
@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   run->add_option("config", config, "configuration file")->required()->check(CLI::ExistingFile);
   run->add_option("--set", overrides, "override a key, e.g. --set contact.mu=0.3 (repeatable)");
+  bool resume = false;
+  run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint (output.checkpoint), bit for bit");
 
   auto* info = app.add_subcommand("info", "print what this build contains");
   (void)info;
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand(plot)) return plot_command(output, outdir);
   if (app.got_subcommand(run)) {
     Kokkos::ScopeGuard kokkos(argc, argv);
-    return run_command(config, overrides);
+    return run_command(config, overrides, resume);
   }
   std::cout << app.help();
   return 0;

@@ -88,6 +88,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c, const std::f
     std::vector<double> rows;
     for (const auto& r : c.thermo) rows.insert(rows.end(), r.begin(), r.end());
     out.write("/thermo_rows", rows, {hsize_t(c.thermo.size()), hsize_t(c.thermo.empty() ? 0 : c.thermo[0].size())});
+    out.write("/scene/box", std::vector<double>{c.box.lo[0], c.box.lo[1], c.box.lo[2], c.box.hi[0], c.box.hi[1], c.box.hi[2]}, {2, 3});
+    out.write("/scene/floor", std::vector<double>{c.has_floor ? 1.0 : 0.0, c.floor_z}, {2});
     if (extra) extra(out);
     out.attribute("/", "format", checkpoint_format);
     out.attribute("/", "config", c.config);
@@ -97,7 +99,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c, const std::f
   });
 }
 
-Checkpoint read_checkpoint(const std::string& path, const std::function<void(const Hdf5Reader&)>& extra) {
+Checkpoint read_checkpoint(const std::string& path) {
   const Hdf5Reader in(path);
   std::string f;
   try { f = in.attribute("/", "format"); } catch (const std::exception&) {}
@@ -125,7 +127,11 @@ Checkpoint read_checkpoint(const std::string& path, const std::function<void(con
   const auto rows = in.doubles("/thermo_rows");
   for (hsize_t r = 0; shape.size() == 2 && r < shape[0]; ++r)
     c.thermo.emplace_back(rows.begin() + r * shape[1], rows.begin() + (r + 1) * shape[1]);
-  if (extra) extra(in);
+  const auto box = in.doubles("/scene/box"), floor = in.doubles("/scene/floor");
+  if (box.size() != 6 || floor.size() != 2) throw std::runtime_error(path + ": /scene has the wrong shape");
+  for (int d = 0; d < 3; ++d) { c.box.lo[d] = box[d]; c.box.hi[d] = box[3 + d]; }
+  c.has_floor = floor[0] != 0;
+  c.floor_z = floor[1];
   return c;
 }
 

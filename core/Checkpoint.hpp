@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/Box.hpp"
 #include "core/EngineState.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
@@ -16,14 +17,17 @@ namespace repose {
 
 struct Checkpoint {
   EngineState state;
+  Box box;                                  // the scene's geometry: box and backstop floor
+  bool has_floor = false;
+  double floor_z = 0;
   std::string config;                       // the effective configuration (TOML) of the run
   std::vector<std::vector<double>> thermo;  // the /thermo rows written so far
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c, const std::function<void(Hdf5File&)>& extra = {});
 
-// Throws std::runtime_error naming the file and what is wrong with it. `extra` reads what the
-// writer's `extra` added.
-Checkpoint read_checkpoint(const std::string& path, const std::function<void(const Hdf5Reader&)>& extra = {});
+// Throws std::runtime_error naming the file and what is wrong with it. What the writer's `extra`
+// added is read with an Hdf5Reader of the same file.
+Checkpoint read_checkpoint(const std::string& path);
 
 }  // namespace repose

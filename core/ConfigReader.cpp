@@ -158,9 +158,14 @@ void ConfigDocument::only_sections(const std::vector<std::string>& sections) con
   }
 }
 
-std::string ConfigDocument::effective_text() const {
+std::string ConfigDocument::effective_text(const std::vector<std::string>& omit) const {
+  toml::table copy = impl_->root;
+  for (const std::string& key : omit) {
+    const auto dot = key.find('.');
+    if (auto* t = copy[key.substr(0, dot)].as_table()) t->erase(key.substr(dot + 1));
+  }
   std::ostringstream o;
-  o << impl_->root;
+  o << copy;
   return o.str();
 }
 

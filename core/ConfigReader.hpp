@@ -46,7 +46,8 @@ class ConfigDocument {
   ConfigTable table(const char* section) const;  // an empty table when the section is absent
   // Fails on a top-level key that is not one of `sections`, or a section that is not a table.
   void only_sections(const std::vector<std::string>& sections) const;
-  std::string effective_text() const;  // the document after overrides, as TOML
+  // The document after overrides, as TOML, without the dotted keys in `omit`.
+  std::string effective_text(const std::vector<std::string>& omit = {}) const;
 
  private:
   struct Impl;

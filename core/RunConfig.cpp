@@ -9,6 +9,9 @@
 
 namespace repose {
 
+const std::vector<std::string> resumable_keys = {"run.steps", "run.thermo_every", "run.checkpoint_every", "run.backend",
+                                                 "output.file", "output.checkpoint"};
+
 namespace {
 
 void read_multiple_tau(ConfigTable& t, const char* prefix, MultipleTauSpec& s) {
@@ -47,6 +50,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   RunConfig c;
   c.source = name;
   c.text = doc.effective_text();
+  c.trajectory_text = doc.effective_text(resumable_keys);
 
   std::string units = "reduced";
   ConfigTable tu = doc.table("units");
@@ -115,10 +119,15 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   tr.get("check_every", s.check_every, 1, 2e9);
   tr.get("sort_every", s.sort_every, 0, 2e9);
   tr.choice("backend", c.backend, {"default", "serial", "openmp", "cuda"});
+  tr.get("checkpoint_every", c.checkpoint_every, 0, 9e18);
+  if (c.checkpoint_every % c.thermo_every != 0)
+    tr.fail("checkpoint_every", "must be a multiple of run.thermo_every (" + std::to_string(c.thermo_every) + ")");
   tr.reject_unknown();
 
   ConfigTable to = doc.table("output");
   to.get("file", c.output);
+  c.checkpoint = c.output + ".checkpoint";
+  to.get("checkpoint", c.checkpoint);
   to.reject_unknown();
 
   read_analysis(doc.table("analysis"), c.analysis);
@@ -158,7 +167,8 @@ std::string describe(const RunConfig& c) {
     << ", thermo every " << c.thermo_every << ", overlap check every " << s.check_every
     << ", spatial sort every " << s.sort_every << " neighbour builds"
     << "\ncoordination: z counts overlapping pairs per flowing particle; z_flowing without and z_all with base contacts"
-    << "\noutput: " << c.output;
+    << "\noutput: " << c.output << "; checkpoint " << c.checkpoint
+    << (c.checkpoint_every > 0 ? " every " + std::to_string(c.checkpoint_every) + " steps and" : "") << " at the end";
   return o.str();
 }
 

@@ -17,6 +17,7 @@ namespace repose {
 struct RunConfig {
   std::string source;         // the file it came from
   std::string text;           // the effective configuration (after --set), stored in the output
+  std::string trajectory_text;  // the same without the keys that leave the trajectory unchanged
   std::string scene_kind = "chute";  // "chute" or "lammps_data"
   std::string data_file;
   double floor_z = std::numeric_limits<double>::quiet_NaN();  // lammps_data: a floor wall here, if set
@@ -26,6 +27,8 @@ struct RunConfig {
   long steps = 10000;
   int thermo_every = 1000;
   std::string output = "repose.h5";
+  std::string checkpoint;      // default: output + ".checkpoint"
+  long checkpoint_every = 0;   // steps between checkpoints (a multiple of thermo_every); 0: only at the end
   std::string backend = "default";
   AnalysisSpec analysis;
 };
@@ -34,6 +37,8 @@ struct RunConfig {
 RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from a string (tests, fuzzing); `name` is used in the messages.
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides = {});
+// Keys a resumed run may change: they leave the trajectory and the analysis unchanged.
+extern const std::vector<std::string> resumable_keys;
 // A human-readable list of every parameter in force, defaults included, for the run log.
 std::string describe(const RunConfig& c);
 

@@ -11,6 +11,7 @@
 
 #include "analysis/Analysis.hpp"
 #include "core/BuildInfo.hpp"
+#include "core/Checkpoint.hpp"
 #include "core/Engine.hpp"
 #include "core/ExecutionSpaces.hpp"
 #include "core/Hdf5File.hpp"
@@ -39,28 +40,39 @@ struct Pipeline {
 };
 
 template <class Space>
-Pipeline make_pipeline_on(const RunConfig& c, const EngineSetup& s, const HostParticles& p, std::ostream& log) {
+std::unique_ptr<Engine> start_engine(const EngineSetup& s, const HostParticles& p, std::function<void(const std::string&)> w) {
+  return make_engine<Space>(s, p, std::move(w));
+}
+template <class Space>
+std::unique_ptr<Engine> start_engine(const EngineSetup& s, const EngineState& st, std::function<void(const std::string&)> w) {
+  return restore_engine<Space>(s, st, std::move(w));
+}
+
+template <class Space, class Start>
+Pipeline make_pipeline_on(const RunConfig& c, const EngineSetup& s, const Start& start, std::ostream& log) {
   Pipeline out;
-  out.engine = make_engine<Space>(s, p, [&log](const std::string& m) { log << m << "\n"; });
+  out.engine = start_engine<Space>(s, start, [&log](const std::string& m) { log << m << "\n"; });
   out.analysis = make_analysis<Space>(c.analysis, *out.engine);
   return out;
 }
 
-Pipeline make_pipeline(const RunConfig& c, const EngineSetup& s, const HostParticles& p, std::ostream& log) {
+// From fresh particles (HostParticles) or from a checkpoint (EngineState).
+template <class Start>
+Pipeline make_pipeline(const RunConfig& c, const EngineSetup& s, const Start& start, std::ostream& log) {
   if (c.backend == "serial") {
 #ifdef KOKKOS_ENABLE_SERIAL
-    return make_pipeline_on<Kokkos::Serial>(c, s, p, log);
+    return make_pipeline_on<Kokkos::Serial>(c, s, start, log);
 #endif
   } else if (c.backend == "openmp") {
 #ifdef KOKKOS_ENABLE_OPENMP
-    return make_pipeline_on<Kokkos::OpenMP>(c, s, p, log);
+    return make_pipeline_on<Kokkos::OpenMP>(c, s, start, log);
 #endif
   } else if (c.backend == "cuda") {
 #ifdef KOKKOS_ENABLE_CUDA
-    return make_pipeline_on<Kokkos::Cuda>(c, s, p, log);
+    return make_pipeline_on<Kokkos::Cuda>(c, s, start, log);
 #endif
   } else {
-    return make_pipeline_on<DefaultSpace>(c, s, p, log);
+    return make_pipeline_on<DefaultSpace>(c, s, start, log);
   }
   throw ConfigError(c.source + ": key 'run.backend' is '" + c.backend + "', which this build does not have (" +
                     build_info().backends + ")");
@@ -70,12 +82,24 @@ const char* const thermo_fields[] = {"step", "time", "ke_trans", "ke_rot", "pe_g
                                      "diss_tangential", "diss_sliding", "z_flowing", "z_all", "sliding_fraction",
                                      "max_overlap"};
 
-void append_thermo(Hdf5File& out, const Thermo& t) {
+std::vector<double> thermo_row(const Thermo& t) {
   const double n = std::max(1, t.n_flowing);
-  const double values[] = {double(t.step), t.time, t.ke_trans / n, t.ke_rot / n, t.pe_grav / n, t.elastic / n,
-                           t.diss_normal / n, t.diss_tangential / n, t.diss_sliding / n, t.z_flowing, t.z_all,
-                           t.sliding_fraction, t.max_overlap};
-  for (std::size_t k = 0; k < std::size(thermo_fields); ++k) out.append(std::string("/thermo/") + thermo_fields[k], values[k]);
+  return {double(t.step), t.time, t.ke_trans / n, t.ke_rot / n, t.pe_grav / n, t.elastic / n,
+          t.diss_normal / n, t.diss_tangential / n, t.diss_sliding / n, t.z_flowing, t.z_all,
+          t.sliding_fraction, t.max_overlap};
+}
+
+// The inverse for the log's ledger baseline (energies per particle: n_flowing = 1).
+Thermo thermo_of_row(const std::vector<double>& r) {
+  Thermo t;
+  t.n_flowing = 1;
+  t.step = long(r[0]); t.time = r[1]; t.ke_trans = r[2]; t.ke_rot = r[3]; t.pe_grav = r[4]; t.elastic = r[5];
+  t.diss_normal = r[6]; t.diss_tangential = r[7]; t.diss_sliding = r[8];
+  return t;
+}
+
+void append_thermo(Hdf5File& out, const std::vector<double>& row) {
+  for (std::size_t k = 0; k < std::size(thermo_fields); ++k) out.append(std::string("/thermo/") + thermo_fields[k], row[k]);
 }
 
 void write_final(Hdf5File& out, const HostParticles& p) {
@@ -94,10 +118,11 @@ void write_final(Hdf5File& out, const HostParticles& p) {
   out.write("/particles/final/frozen", flag, {n});
 }
 
+// t0: the first row, per particle (thermo_of_row).
 std::string log_line(const Thermo& t, const Thermo& t0, double rate) {
   const double n = std::max(1, t.n_flowing);
-  const double dissipated = t.diss_normal + t.diss_tangential + t.diss_sliding - (t0.diss_normal + t0.diss_tangential + t0.diss_sliding);
-  const double residual = dissipated > 0 ? (t.total() - t0.total()) / dissipated : 0.0;
+  const double dissipated = (t.diss_normal + t.diss_tangential + t.diss_sliding) / n - (t0.diss_normal + t0.diss_tangential + t0.diss_sliding);
+  const double residual = dissipated > 0 ? (t.total() / n - t0.total()) / dissipated : 0.0;
   std::ostringstream o;
   o << "step " << std::setw(9) << t.step << "  t " << std::fixed << std::setprecision(3) << std::setw(9) << t.time
     << std::scientific << std::setprecision(4) << "  KE/N " << t.ke_trans / n << "  rot/N " << t.ke_rot / n
@@ -106,71 +131,127 @@ std::string log_line(const Thermo& t, const Thermo& t0, double rate) {
   return o.str();
 }
 
-}  // namespace
 
-RunSummary run_simulation(const RunConfig& c, std::ostream& log) {
-  log << format(build_info()) << "\n" << describe(c) << "\n";
-  const Scene scene = make_scene(c, log);
+// A run continues from its checkpoint only with the same configuration, up to the keys that do
+// not change the trajectory (resumable_keys: run length, intervals, backend, file names).
+void check_resumable(const RunConfig& c, const Checkpoint& ck) {
+  const RunConfig old = parse_config(ck.config, c.checkpoint + " (its stored configuration)");
+  if (old.trajectory_text != c.trajectory_text) {
+    std::string allowed;
+    for (const auto& k : resumable_keys) allowed += (allowed.empty() ? "" : ", ") + k;
+    throw ConfigError(c.source + ": the configuration differs from the one that wrote " + c.checkpoint +
+                      " (on --resume only these may change: " + allowed + ")");
+  }
+  if (ck.state.step > c.steps)
+    throw ConfigError(c.source + ": key 'run.steps' is " + std::to_string(c.steps) + ", below the checkpoint's step " +
+                      std::to_string(ck.state.step));
+}
+
+// The pipeline at step 0 from the scene, or at the checkpoint's step from it.
+Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream& log) {
   EngineSetup setup = c.setup;
+  if (resume) {
+    ck = read_checkpoint(c.checkpoint);
+    check_resumable(c, ck);
+    Scene geometry;
+    geometry.box = ck.box;
+    geometry.has_floor = ck.has_floor;
+    geometry.floor_z = ck.floor_z;
+    setup.box = ck.box;
+    setup.walls = geometry.walls(setup.params);
+    Pipeline pipe = make_pipeline(c, setup, ck.state, log);
+    pipe.analysis->load(Hdf5Reader(c.checkpoint));
+    log << "resumed from " << c.checkpoint << " at step " << ck.state.step << "\n";
+    return pipe;
+  }
+  const Scene scene = make_scene(c, log);
   setup.box = scene.box;
   setup.walls = scene.walls(setup.params);
-  Pipeline pipe = make_pipeline(c, setup, scene.particles, log);
-  Engine* engine = pipe.engine.get();
+  ck.box = scene.box;
+  ck.has_floor = scene.has_floor;
+  ck.floor_z = scene.floor_z;
+  ck.config = c.text;
+  return make_pipeline(c, setup, scene.particles, log);
+}
+
+void write_attributes(Hdf5File& out, const RunConfig& c, const Engine& engine) {
+  const BuildInfo b = build_info();
+  out.attribute("/", "repose_version", b.version);
+  out.attribute("/", "git_hash", b.git_hash);
+  out.attribute("/", "kokkos", b.kokkos_version + " " + b.backends);
+  out.attribute("/", "execution_space", engine.description());
+  out.attribute("/", "mpi", b.mpi_library);
+  out.attribute("/", "config", c.text);
+  out.attribute("/", "units", "reduced: d = m = g = 1");
+}
+
+std::string timing_line(const AnalysisStage& analysis, double wall) {
+  double total = 0;
+  std::ostringstream o;
+  o << "analysis time:";
+  for (const auto& [name, sec] : analysis.timings()) {
+    o << " " << name << " " << std::fixed << std::setprecision(2) << sec << " s;";
+    total += sec;
+  }
+  o << " " << std::setprecision(1) << 100.0 * total / std::max(wall, 1e-9) << "% of the run";
+  return o.str();
+}
+
+}  // namespace
+
+RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
+  log << format(build_info()) << "\n" << describe(c) << "\n";
+  Checkpoint ck;
+  Pipeline pipe = start_run(c, resume, ck, log);
+  Engine& engine = *pipe.engine;
   AnalysisStage& analysis = *pipe.analysis;
-  log << "engine: " << engine->description() << ", " << scene.particles.n << " particles\n" << analysis.describe() << "\n";
+  const int n_particles = engine.state().particles.n;
+  log << "engine: " << engine.description() << ", " << n_particles << " particles\n" << analysis.describe() << "\n";
 
   const std::string tmp = c.output + ".tmp." + std::to_string(::getpid());
   RunSummary summary;
   try {
     Hdf5File out(tmp);
-    const BuildInfo b = build_info();
-    out.attribute("/", "repose_version", b.version);
-    out.attribute("/", "git_hash", b.git_hash);
-    out.attribute("/", "kokkos", b.kokkos_version + " " + b.backends);
-    out.attribute("/", "execution_space", engine->description());
-    out.attribute("/", "mpi", b.mpi_library);
-    out.attribute("/", "config", c.text);
-    out.attribute("/", "units", "reduced: d = m = g = 1");
-    const Thermo t0 = engine->thermo();
-    append_thermo(out, t0);
+    write_attributes(out, c, engine);
+    if (!resume) ck.thermo.push_back(thermo_row(engine.thermo()));
+    for (const auto& row : ck.thermo) append_thermo(out, row);
+    const Thermo t0 = thermo_of_row(ck.thermo.front());
     const auto start = std::chrono::steady_clock::now();
     auto t_line = start;
-    long next_sample = analysis.next_sample(0), line_start = 0;
-    for (long done = 0; done < c.steps;) {
+    const long first = engine.step();
+    long next_sample = analysis.next_sample(first), line_start = first;
+    for (long done = first; done < c.steps;) {
       const long next_line = std::min(c.steps, (done / c.thermo_every + 1) * c.thermo_every);
       const long target = std::min(next_line, next_sample);
       const bool sampling = target == next_sample;
-      engine->run(target - done, sampling);
+      engine.run(target - done, sampling);
       done = target;
       if (sampling) {
-        analysis.sample(*engine);
+        analysis.sample(engine);
         next_sample = analysis.next_sample(done);
       }
       if (done != next_line) continue;
       const auto now = std::chrono::steady_clock::now();
-      const Thermo t = engine->thermo();
+      const Thermo t = engine.thermo();
       const double rate = t.n_flowing * double(done - line_start) / std::max(std::chrono::duration<double>(now - t_line).count(), 1e-9);
       t_line = now;
       line_start = done;
-      append_thermo(out, t);
+      ck.thermo.push_back(thermo_row(t));
+      append_thermo(out, ck.thermo.back());
       analysis.write(out);
       out.flush();
       log << log_line(t, t0, rate) << "\n" << std::flush;
       summary.last = t;
+      if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps) {
+        ck.state = engine.state();
+        write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });
+      }
     }
     summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    double analysis_seconds = 0;
-    std::ostringstream timing;
-    for (const auto& [name, sec] : analysis.timings()) {
-      timing << " " << name << " " << std::fixed << std::setprecision(2) << sec << " s;";
-      analysis_seconds += sec;
-    }
-    if (!analysis.timings().empty())
-      log << "analysis time:" << timing.str() << " " << std::setprecision(1)
-          << 100.0 * analysis_seconds / std::max(summary.wall_seconds, 1e-9) << "% of the run\n";
-    summary.particle_steps_per_second = engine->thermo().n_flowing * double(c.steps) / std::max(summary.wall_seconds, 1e-9);
-    summary.n_particles = scene.particles.n;
-    write_final(out, engine->host_state());
+    if (!analysis.timings().empty()) log << timing_line(analysis, summary.wall_seconds) << "\n";
+    summary.particle_steps_per_second = engine.thermo().n_flowing * double(c.steps - first) / std::max(summary.wall_seconds, 1e-9);
+    summary.n_particles = n_particles;
+    write_final(out, engine.host_state());
     out.close();
   } catch (...) {
     std::rename(tmp.c_str(), (c.output + ".partial").c_str());

@@ -17,6 +17,8 @@ struct RunSummary {
 
 // Throws ConfigError, NumericalError or std::runtime_error; the output is only ever renamed into
 // place complete (a failed run leaves OUTPUT.partial, never a truncated OUTPUT).
-RunSummary run_simulation(const RunConfig& config, std::ostream& log);
+// resume: continue from config.checkpoint (same configuration up to run.steps,
+// run.checkpoint_every and run.backend), bit for bit as if the run had never stopped.
+RunSummary run_simulation(const RunConfig& config, std::ostream& log, bool resume = false);
 
 }  // namespace repose

@@ -28,3 +28,7 @@ if(Kokkos_ENABLE_SERIAL AND Kokkos_ENABLE_OPENMP)
   add_test(NAME test_analysis_backends_agree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_backends_agree.sh $<TARGET_FILE:repose>)
   set_tests_properties(test_analysis_backends_agree PROPERTIES LABELS analysis)
 endif()
+
+# Runs killed with SIGKILL and resumed from their checkpoints end bit for bit like uninterrupted ones.
+add_test(NAME test_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_restart PROPERTIES LABELS cli)

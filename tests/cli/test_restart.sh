@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Restarts through the `repose` program: a chute run killed with SIGKILL at random moments (three
+# times) and resumed each time from its checkpoint ends with the same output as a run that was
+# never stopped — particles, /thermo and every correlator bit for bit (profiles, summed with
+# atomics, to 1e-12). A corrupt checkpoint and a changed physics key are refused with messages.
+#   test_restart.sh REPOSE_BINARY
+set -euo pipefail
+repose=$1
+tmp=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
+cat > "$tmp/run.toml" <<TOML
+[scene]
+lx = 8.0
+ly = 5.0
+n_flowing = 400
+[run]
+steps = 100000
+thermo_every = 1000
+checkpoint_every = 2000
+[analysis]
+correlate_every = 50
+force_every = 50
+pf_every = 500
+profile_every = 500
+[output]
+file = "$tmp/run.h5"
+TOML
+export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
+"$repose" run "$tmp/run.toml" --set output.file=\"$tmp/straight.h5\" > "$tmp/straight.log" 2>&1
+
+"$repose" run "$tmp/run.toml" > "$tmp/run.log" 2>&1 &
+pid=$!
+for kill in 1 2 3; do
+  for _ in $(seq 400); do [[ -e $tmp/run.h5.checkpoint ]] && break; sleep 0.02; done
+  sleep "0.$((RANDOM % 5 + 1))"
+  kill -9 $pid
+  wait $pid 2>/dev/null && { echo "the run finished before kill $kill; make it longer"; exit 1; }
+  step=$(/usr/bin/python3 -c "import h5py,sys; print(h5py.File(sys.argv[1],'r')['engine/counters'][0])" "$tmp/run.h5.checkpoint")
+  echo "kill -9 number $kill: the last checkpoint is intact, at step $step"
+  "$repose" run "$tmp/run.toml" --resume >> "$tmp/run.log" 2>&1 &
+  pid=$!
+done
+wait $pid || { echo "the last resume failed"; tail -5 "$tmp/run.log"; exit 1; }
+[[ $(grep -c "resumed from" "$tmp/run.log") -eq 3 ]] || { echo "expected three resumes"; grep resumed "$tmp/run.log"; exit 1; }
+
+/usr/bin/python3 - "$tmp/straight.h5" "$tmp/run.h5" <<'PY'
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+names = []
+a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+for n in names:
+    x, y = a[n][()], b[n][()]
+    assert x.shape == y.shape, (n, x.shape, y.shape)
+    if n.startswith("analysis/profiles"):
+        assert np.allclose(x, y, rtol=1e-12, atol=1e-14), n
+    else:
+        assert np.array_equal(x, y), (n, np.abs(x - y).max())
+print(f"{len(names)} datasets identical to the uninterrupted run")
+PY
+
+# A changed physics key is refused; so is a corrupt checkpoint (one flipped byte).
+set +e
+"$repose" run "$tmp/run.toml" --resume --set contact.mu=0.3 > "$tmp/bad.log" 2>&1
+rc=$?
+set -e
+[[ $rc -eq 2 ]] && grep -q "differs from the one that wrote" "$tmp/bad.log" || { echo "changed key: exit $rc"; cat "$tmp/bad.log"; exit 1; }
+/usr/bin/python3 - "$tmp/run.h5.checkpoint" <<'PY'
+import sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read())
+b[len(b) // 2] ^= 0x40
+open(p, "wb").write(bytes(b))
+PY
+set +e
+"$repose" run "$tmp/run.toml" --resume > "$tmp/corrupt.log" 2>&1
+rc=$?
+set -e
+[[ $rc -ne 0 ]] && grep -q "run.h5.checkpoint" "$tmp/corrupt.log" || { echo "corrupt checkpoint: exit $rc"; cat "$tmp/corrupt.log"; exit 1; }
+echo "restart ok"
