@@ -25,6 +25,7 @@ class AnalysisStage {
   virtual void write(Hdf5File& out) = 0;
   virtual std::string describe() const = 0;
   virtual std::size_t bytes_per_particle() const = 0;
+  virtual std::string xdmf(const std::string& h5name) const = 0;  // the observers' XDMF grids
   // Every observer's state into a checkpoint (/analysis_state/NAME), and back.
   virtual void save(Hdf5File& out) const = 0;
   virtual void load(const Hdf5Reader& in) = 0;

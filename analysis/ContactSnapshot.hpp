@@ -21,6 +21,7 @@ struct ContactSnapshot {
     double normal_force[3];     // its normal part, f_n times the unit normal
     double fn;                  // signed normal force magnitude
     double midpoint[3];         // midpoint of the branch vector (for pictures)
+    double ends[2][3];          // centre of the lower-gid partner, and of the other as seen from it
   };
   std::vector<Contact> contacts;
 
@@ -53,6 +54,8 @@ struct ContactSnapshot {
           c.force[a] = sign * pf(i, k, a);
           c.normal_force[a] = sign * c.fn * d[a] / r;  // del / r points from j to i
           c.midpoint[a] = x(i, a) - 0.5 * d[a];
+          c.ends[sign > 0 ? 0 : 1][a] = x(i, a);
+          c.ends[sign > 0 ? 1 : 0][a] = x(i, a) - d[a];
         }
         found.push_back(c);
       }

@@ -28,7 +28,7 @@ class ObserverSet final : public AnalysisStage {
     if (spec.force_every > 0) add(std::make_unique<ForceCorrelationObserver<Space>>(spec, dt, engine.thermo().n_flowing));
     if (spec.pf_every > 0) add(std::make_unique<ForceDistributionObserver<Space>>(spec));
     if (spec.profile_every > 0) add(std::make_unique<ProfileObserver<Space>>(spec, first));
-    if (spec.network_every > 0) add(std::make_unique<NetworkObserver<Space>>(spec.network_every));
+    if (spec.network_every > 0) add(std::make_unique<NetworkObserver<Space>>(spec.network_every, dt));
   }
 
   long next_sample(long step) const override {
@@ -72,6 +72,11 @@ class ObserverSet final : public AnalysisStage {
     for (const auto& o : observers_) s << "\n  " << o->describe();
     if (!observers_.empty()) s << "\n  correlator memory: " << bytes_per_particle() << " bytes per flowing particle";
     return s.str();
+  }
+  std::string xdmf(const std::string& h5name) const override {
+    std::string s;
+    for (const auto& o : observers_) s += o->xdmf(h5name);
+    return s;
   }
   std::size_t bytes_per_particle() const override {
     std::size_t b = 0;

@@ -2,6 +2,7 @@
 // Snapshots of the contact force network (pairs, normal forces, force vectors, branch
 // midpoints) for pictures like the paper's Fig. 5: /analysis/network/step_<N>/...
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "analysis/ContactSnapshot.hpp"
@@ -12,7 +13,7 @@ namespace repose {
 template <class Space>
 class NetworkObserver final : public Observer<Space> {
  public:
-  explicit NetworkObserver(int every) : every_(every) {}
+  NetworkObserver(int every, double dt) : every_(every), dt_(dt) {}
   int every() const override { return every_; }
   std::string name() const override { return "network"; }
   std::string describe() const override {
@@ -28,6 +29,8 @@ class NetworkObserver final : public Observer<Space> {
       f.pairs.push_back(std::int64_t(c.key & 0xffffffffu));
       f.fn.push_back(c.fn);
       for (int a = 0; a < 3; ++a) { f.force.push_back(c.force[a]); f.midpoint.push_back(c.midpoint[a]); }
+      for (int e = 0; e < 2; ++e)
+        for (int a = 0; a < 3; ++a) f.ends.push_back(c.ends[e][a]);
     }
     pending_.push_back(std::move(f));
   }
@@ -45,17 +48,45 @@ class NetworkObserver final : public Observer<Space> {
       out.write(g + "/normal_force", f.fn, {n});
       out.write(g + "/force", f.force, {n, 3});
       out.write(g + "/midpoint", f.midpoint, {n, 3});
+      out.write(g + "/endpoints", f.ends, {2 * n, 3});
+      std::vector<std::int64_t> lines(2 * n);
+      for (std::size_t k = 0; k < lines.size(); ++k) lines[k] = std::int64_t(k);
+      out.write(g + "/connectivity", lines, {n, 2});
+      written_.emplace_back(f.step, f.fn.size());
     }
     pending_.clear();
+  }
+
+  // Each written frame as an XDMF grid of line segments (particle centre to centre) carrying the
+  // normal force: ParaView draws the force network from it.
+  std::string xdmf(const std::string& h5name) const override {
+    if (written_.empty()) return "";
+    std::ostringstream o;
+    o << "    <Grid Name=\"contact_network\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& [step, n] : written_) {
+      const std::string g = h5name + ":/analysis/network/step_" + std::to_string(step);
+      o << "     <Grid Name=\"network_" << step << "\" GridType=\"Uniform\">\n      <Time Value=\"" << step * dt_ << "\"/>\n"
+        << "      <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << n << "\" NodesPerElement=\"2\">\n"
+        << "        <DataItem Dimensions=\"" << n << " 2\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << g << "/connectivity</DataItem>\n"
+        << "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n"
+        << "        <DataItem Dimensions=\"" << 2 * n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << g << "/endpoints</DataItem>\n"
+        << "      </Geometry>\n      <Attribute Name=\"normal_force\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "        <DataItem Dimensions=\"" << n << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << g << "/normal_force</DataItem>\n"
+        << "      </Attribute>\n     </Grid>\n";
+    }
+    o << "    </Grid>\n";
+    return o.str();
   }
 
  private:
   struct Frame {
     long step = 0;
     std::vector<std::int64_t> pairs;
-    std::vector<double> fn, force, midpoint;
+    std::vector<double> fn, force, midpoint, ends;
   };
   int every_;
+  double dt_;
+  std::vector<std::pair<long, std::size_t>> written_;  // (step, contacts) of the frames in the file
   std::vector<Frame> pending_;
 };
 

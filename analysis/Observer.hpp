@@ -20,6 +20,8 @@ class Observer {
   virtual std::string name() const = 0;      // short, for timings
   virtual std::string describe() const = 0;  // one line for the run log
   virtual std::size_t bytes_per_particle() const { return 0; }
+  // XDMF grids describing what the observer wrote into `h5name`, if ParaView can show it.
+  virtual std::string xdmf(const std::string& /*h5name*/) const { return ""; }
   // The observer's whole state under `group` of a checkpoint, and back (an exact continuation).
   virtual void save(Hdf5File& out, const std::string& group) const = 0;
   virtual void load(const Hdf5Reader& in, const std::string& group) = 0;

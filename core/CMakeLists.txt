@@ -8,6 +8,7 @@ add_library(repose_core
   Hdf5Reader.cpp
   LammpsData.cpp
   MakeEngine.cpp
+  ParticleFrames.cpp
   RunConfig.cpp
   Simulation.cpp
   ../analysis/MakeAnalysis.cpp

@@ -102,6 +102,79 @@ void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& d
   write_array(file_, path, H5T_NATIVE_INT64, data, shape);
 }
 
+namespace {
+template <class T>
+void append_frame_impl(hid_t file, std::map<std::string, hid_t>& open, std::map<std::string, hsize_t>& rows, const std::string& path,
+                       hid_t type, const std::vector<T>& frame, const std::vector<hsize_t>& shape) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
+  for (hsize_t d : shape) { dims.push_back(d); maxdims.push_back(d); chunk.push_back(d); }
+  auto it = open.find(path);
+  if (it == open.end()) {
+    const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), maxdims.data());
+    const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(plist, int(chunk.size()), chunk.data());
+    const hid_t d = H5Dcreate2(file, path.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+    H5Pclose(plist);
+    H5Sclose(space);
+    if (d < 0) throw std::runtime_error("HDF5: cannot create dataset " + path);
+    it = open.emplace(path, d).first;
+    rows[path] = 0;
+  }
+  hsize_t& n = rows[path];
+  std::vector<hsize_t> size = dims, start(dims.size(), 0), count = dims;
+  size[0] = n + 1;
+  start[0] = n;
+  count[0] = 1;
+  check(H5Dset_extent(it->second, size.data()), "extend " + path);
+  const hid_t fspace = H5Dget_space(it->second);
+  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  const hid_t mspace = H5Screate_simple(int(count.size()), count.data(), nullptr);
+  check(H5Dwrite(it->second, type, mspace, fspace, H5P_DEFAULT, frame.data()), "append to " + path);
+  H5Sclose(mspace);
+  H5Sclose(fspace);
+  n += 1;
+}
+}  // namespace
+
+void Hdf5File::append_frame(const std::string& path, const std::vector<double>& frame, const std::vector<hsize_t>& shape) {
+  ensure_parent(path);
+  append_frame_impl(file_, series_, rows_, path, H5T_NATIVE_DOUBLE, frame, shape);
+}
+
+void Hdf5File::append_frame(const std::string& path, const std::vector<std::int64_t>& frame, const std::vector<hsize_t>& shape) {
+  ensure_parent(path);
+  append_frame_impl(file_, series_, rows_, path, H5T_NATIVE_INT64, frame, shape);
+}
+
+void Hdf5File::group(const std::string& path) { ensure_parent(path + "/x"); }
+
+void Hdf5File::attribute(const std::string& object, const std::string& name, const std::vector<std::string>& values) {
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size() + 1);
+  std::vector<char> buf(width * values.size(), '\0');
+  for (std::size_t k = 0; k < values.size(); ++k) values[k].copy(&buf[k * width], values[k].size());
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, width);
+  const hsize_t n = values.size();
+  const hid_t space = H5Screate_simple(1, &n, nullptr);
+  const hid_t a = H5Acreate_by_name(file_, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw std::runtime_error("HDF5: cannot create attribute " + object + "@" + name);
+  check(H5Awrite(a, type, buf.data()), "write attribute " + name);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+void Hdf5File::attribute(const std::string& object, const std::string& name, const std::vector<std::int64_t>& values) {
+  const hsize_t n = values.size();
+  const hid_t space = H5Screate_simple(1, &n, nullptr);
+  const hid_t a = H5Acreate_by_name(file_, object.c_str(), name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) throw std::runtime_error("HDF5: cannot create attribute " + object + "@" + name);
+  check(H5Awrite(a, H5T_NATIVE_INT64, values.data()), "write attribute " + name);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
 void Hdf5File::put(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
   ensure_parent(path);  // H5Lexists needs the parent groups
   if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0) {

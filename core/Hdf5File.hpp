@@ -22,6 +22,12 @@ class Hdf5File {
   // Writes an array with the given shape (row-major).
   void write(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape);
   void write(const std::string& path, const std::vector<std::int64_t>& data, const std::vector<hsize_t>& shape);
+  // Appends one frame (of the given shape) to the growing dataset `path` of shape (frames, shape...).
+  void append_frame(const std::string& path, const std::vector<double>& frame, const std::vector<hsize_t>& shape);
+  void append_frame(const std::string& path, const std::vector<std::int64_t>& frame, const std::vector<hsize_t>& shape);
+  void attribute(const std::string& object, const std::string& name, const std::vector<std::string>& values);
+  void attribute(const std::string& object, const std::string& name, const std::vector<std::int64_t>& values);
+  void group(const std::string& path);  // creates it (and its parents) if absent
   // Writes or rewrites `path`: in place when the shape is unchanged (results that are refreshed
   // at every output), else replacing it.
   void put(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape);

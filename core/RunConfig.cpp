@@ -10,7 +10,7 @@
 namespace repose {
 
 const std::vector<std::string> resumable_keys = {"run.steps", "run.thermo_every", "run.checkpoint_every", "run.backend",
-                                                 "output.file", "output.checkpoint"};
+                                                 "output.file", "output.checkpoint", "output.snapshot_every"};
 
 namespace {
 
@@ -128,6 +128,9 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   to.get("file", c.output);
   c.checkpoint = c.output + ".checkpoint";
   to.get("checkpoint", c.checkpoint);
+  to.get("snapshot_every", c.snapshot_every, 0, 9e18);
+  if (c.snapshot_every % c.thermo_every != 0)
+    to.fail("snapshot_every", "must be a multiple of run.thermo_every (" + std::to_string(c.thermo_every) + ")");
   to.reject_unknown();
 
   read_analysis(doc.table("analysis"), c.analysis);

@@ -28,7 +28,8 @@ struct RunConfig {
   int thermo_every = 1000;
   std::string output = "repose.h5";
   std::string checkpoint;      // default: output + ".checkpoint"
-  long checkpoint_every = 0;   // steps between checkpoints (a multiple of thermo_every); 0: only at the end
+  long checkpoint_every = 0;
+  long snapshot_every = 0;     // steps between particle frames (H5MD + XDMF); the final frame always   // steps between checkpoints (a multiple of thermo_every); 0: only at the end
   std::string backend = "default";
   AnalysisSpec analysis;
 };

@@ -5,13 +5,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "analysis/Analysis.hpp"
 #include "core/BuildInfo.hpp"
+#include "core/AtomicFile.hpp"
 #include "core/Checkpoint.hpp"
+#include "core/ParticleFrames.hpp"
 #include "core/Engine.hpp"
 #include "core/ExecutionSpaces.hpp"
 #include "core/Hdf5File.hpp"
@@ -118,6 +122,39 @@ void write_final(Hdf5File& out, const HostParticles& p) {
   out.write("/particles/final/frozen", flag, {n});
 }
 
+std::string eta(double seconds) {
+  std::ostringstream o;
+  const long s = long(seconds + 0.5);
+  o << s / 3600 << ":" << std::setw(2) << std::setfill('0') << s / 60 % 60 << ":" << std::setw(2) << s % 60;
+  return o.str();
+}
+
+// A transient status line for terminals, rewritten in place between the log lines.
+class Progress {
+ public:
+  Progress(std::ostream& log, long first, long last)
+      : on_(&log == &std::cout && ::isatty(STDOUT_FILENO)), first_(first), last_(last), start_(clock::now()), shown_(start_) {}
+  void update(long step, double time, int n_flowing) {
+    const auto now = clock::now();
+    if (!on_ || std::chrono::duration<double>(now - shown_).count() < 0.5) return;
+    shown_ = now;
+    const double sec = std::chrono::duration<double>(now - start_).count(), done = double(step - first_);
+    std::cout << "\r  step " << step << " / " << last_ << "  t " << std::fixed << std::setprecision(3) << time
+              << std::scientific << std::setprecision(2) << "  " << n_flowing * done / std::max(sec, 1e-9)
+              << " p-steps/s  ETA " << eta(done > 0 ? sec * (last_ - step) / done : 0) << "   " << std::flush;
+  }
+  // Called before a log line: the status line is erased first.
+  void clear() const {
+    if (on_) std::cout << "\r" << std::string(78, ' ') << "\r";
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  bool on_;
+  long first_, last_;
+  clock::time_point start_, shown_;
+};
+
 // t0: the first row, per particle (thermo_of_row).
 std::string log_line(const Thermo& t, const Thermo& t0, double rate) {
   const double n = std::max(1, t.n_flowing);
@@ -185,6 +222,13 @@ void write_attributes(Hdf5File& out, const RunConfig& c, const Engine& engine) {
   out.attribute("/", "units", "reduced: d = m = g = 1");
 }
 
+// OUTPUT.h5 -> OUTPUT.xdmf (OUTPUT.xdmf beside any other name).
+std::string xdmf_path(const std::string& output) {
+  const auto dot = output.find_last_of('.'), slash = output.find_last_of('/');
+  const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_ext ? output.substr(0, dot) : output) + ".xdmf";
+}
+
 std::string timing_line(const AnalysisStage& analysis, double wall) {
   double total = 0;
   std::ostringstream o;
@@ -210,15 +254,19 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
 
   const std::string tmp = c.output + ".tmp." + std::to_string(::getpid());
   RunSummary summary;
+  std::string xdmf_text;
   try {
     Hdf5File out(tmp);
     write_attributes(out, c, engine);
     if (!resume) ck.thermo.push_back(thermo_row(engine.thermo()));
     for (const auto& row : ck.thermo) append_thermo(out, row);
+    ParticleFrames frames(out, ck.box, engine.host_state());
     const Thermo t0 = thermo_of_row(ck.thermo.front());
     const auto start = std::chrono::steady_clock::now();
     auto t_line = start;
     const long first = engine.step();
+    const int n_flowing = engine.thermo().n_flowing;
+    Progress progress(log, first, c.steps);
     long next_sample = analysis.next_sample(first), line_start = first;
     for (long done = first; done < c.steps;) {
       const long next_line = std::min(c.steps, (done / c.thermo_every + 1) * c.thermo_every);
@@ -230,6 +278,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
         analysis.sample(engine);
         next_sample = analysis.next_sample(done);
       }
+      progress.update(done, done * c.setup.dt, n_flowing);
       if (done != next_line) continue;
       const auto now = std::chrono::steady_clock::now();
       const Thermo t = engine.thermo();
@@ -240,8 +289,12 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
       append_thermo(out, ck.thermo.back());
       analysis.write(out);
       out.flush();
-      log << log_line(t, t0, rate) << "\n" << std::flush;
+      progress.clear();
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      log << log_line(t, t0, rate) << "  ETA " << eta(elapsed * (c.steps - done) / double(done - first)) << "\n" << std::flush;
       summary.last = t;
+      if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps)
+        frames.append(out, engine.host_state(), done, done * c.setup.dt);
       if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps) {
         ck.state = engine.state();
         write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });
@@ -252,12 +305,19 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
     summary.particle_steps_per_second = engine.thermo().n_flowing * double(c.steps - first) / std::max(summary.wall_seconds, 1e-9);
     summary.n_particles = n_particles;
     write_final(out, engine.host_state());
+    const std::string h5name = c.output.substr(c.output.find_last_of('/') + 1);
+    xdmf_text = particle_xdmf(h5name, frames, analysis.xdmf(h5name));
     out.close();
   } catch (...) {
     std::rename(tmp.c_str(), (c.output + ".partial").c_str());
     throw;
   }
   if (std::rename(tmp.c_str(), c.output.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + c.output);
+  write_atomically(xdmf_path(c.output), [&](const std::string& path) {
+    std::ofstream x(path);
+    x << xdmf_text;
+    if (!x) throw std::runtime_error("cannot write " + path);
+  });
   log << "wrote " << c.output << " (" << std::fixed << std::setprecision(1) << summary.wall_seconds << " s, "
       << std::scientific << std::setprecision(3) << summary.particle_steps_per_second << " particle-steps/s)\n";
   return summary;

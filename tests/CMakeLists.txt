@@ -32,3 +32,11 @@ endif()
 # Runs killed with SIGKILL and resumed from their checkpoints end bit for bit like uninterrupted ones.
 add_test(NAME test_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_restart PROPERTIES LABELS cli)
+
+# ParaView opens the particle frames and the contact network (when pvpython is installed:
+# scripts/bootstrap.sh installs Debian's paraview and python3-paraview).
+find_program(REPOSE_PVPYTHON pvpython)
+if(REPOSE_PVPYTHON)
+  add_test(NAME test_paraview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview/test_paraview.sh $<TARGET_FILE:repose> ${REPOSE_PVPYTHON})
+  set_tests_properties(test_paraview PROPERTIES LABELS paraview)
+endif()

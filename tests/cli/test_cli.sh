@@ -32,9 +32,17 @@ with h5py.File(sys.argv[1], "r") as f:
     cfg = f.attrs["config"]
     cfg = cfg.decode() if isinstance(cfg, bytes) else cfg  # a fixed-length HDF5 string
     assert "theta = 20" in cfg, cfg
+    # H5MD layout: the final frame of every particle, in gid order, with step and time.
+    assert list(f["h5md"].attrs["version"]) == [1, 1]
+    pos = f["particles/all/position"]
+    assert pos["value"].shape == (1, n[0], 3) and list(pos["step"][()]) == [600], pos["value"].shape
+    ids = f["particles/all/id"][()]
+    assert (ids[1:] > ids[:-1]).all()
+    assert [b.decode() if isinstance(b, bytes) else b for b in f["particles/all/box"].attrs["boundary"]] == ["periodic", "periodic", "none"]
     print("output ok:", steps, n, "frozen", frozen)
 PY
 "$repose" plot "$tmp/tiny.h5" --out "$tmp/plots" > /dev/null
+[[ -s $tmp/tiny.xdmf ]] || { echo "no XDMF file"; exit 1; }
 for fig in kinetic_energy coordination energy_ledger msd correlations force_distribution profiles mu_of_I; do
   [[ -s $tmp/plots/tiny_$fig.png && -s $tmp/plots/tiny_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
 done
