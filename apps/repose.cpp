@@ -9,13 +9,15 @@
 #include "core/NumericalError.hpp"
 #include "core/RunConfig.hpp"
 #include "core/Simulation.hpp"
+#include "analysis/AngleSweep.hpp"
 
 namespace {
 
-int run_command(const std::string& config, const std::vector<std::string>& overrides, bool resume) {
+// Runs `work`, turning its errors into messages and exit codes: 2 configuration, 3 numerical, 1 other.
+template <class F>
+int guarded(F work) {
   try {
-    const repose::RunConfig c = repose::load_config(config, overrides);
-    repose::run_simulation(c, std::cout, resume);
+    work();
     return 0;
   } catch (const repose::ConfigError& e) {
     std::cerr << "repose: configuration error: " << e.what() << "\n";
@@ -27,6 +29,14 @@ int run_command(const std::string& config, const std::vector<std::string>& overr
     std::cerr << "repose: error: " << e.what() << "\n";
     return 1;
   }
+}
+
+int run_command(const std::string& config, const std::vector<std::string>& overrides, bool resume) {
+  return guarded([&] { repose::run_simulation(repose::load_config(config, overrides), std::cout, resume); });
+}
+
+int sweep_command(const std::string& config, const std::vector<std::string>& overrides) {
+  return guarded([&] { repose::run_sweep(repose::load_config(config, overrides), std::cout); });
 }
 
 int plot_command(const std::string& output, const std::string& dir) {
@@ -50,6 +60,10 @@ int main(int argc, char** argv) {
   bool resume = false;
   run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint (output.checkpoint), bit for bit");
 
+  auto* sweep = app.add_subcommand("sweep", "the paper's protocol: lower theta stage by stage to the stop angle theta_r, then raise it to theta_m ([sweep] keys, docs/config.md)");
+  sweep->add_option("config", config, "configuration file")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--set", overrides, "override a key, e.g. --set sweep.step=0.25 (repeatable)");
+
   auto* info = app.add_subcommand("info", "print what this build contains");
   (void)info;
 
@@ -71,6 +85,10 @@ int main(int argc, char** argv) {
   if (app.got_subcommand(run)) {
     Kokkos::ScopeGuard kokkos(argc, argv);
     return run_command(config, overrides, resume);
+  }
+  if (app.got_subcommand(sweep)) {
+    Kokkos::ScopeGuard kokkos(argc, argv);
+    return sweep_command(config, overrides);
   }
   std::cout << app.help();
   return 0;

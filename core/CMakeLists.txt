@@ -9,8 +9,10 @@ add_library(repose_core
   LammpsData.cpp
   MakeEngine.cpp
   ParticleFrames.cpp
+  Pipeline.cpp
   RunConfig.cpp
   Simulation.cpp
+  ../analysis/AngleSweep.cpp
   ../analysis/MakeAnalysis.cpp
   ../analysis/PairCorrelator.cpp
 )

@@ -41,7 +41,8 @@ hid_t Hdf5File::ensure_parent(const std::string& path) {
   return file_;
 }
 
-void Hdf5File::append(const std::string& path, double value) {
+void Hdf5File::append(const std::string& relative, double value) {
+  const std::string path = full(relative);
   auto it = series_.find(path);
   if (it == series_.end()) {
     ensure_parent(path);
@@ -90,13 +91,15 @@ std::uint64_t dataset_hash(const std::string& name, const void* data, std::size_
   return h;
 }
 
-void Hdf5File::write(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+void Hdf5File::write(const std::string& relative, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+  const std::string path = full(relative);
   hash_ += dataset_hash(path, data.data(), data.size() * sizeof(double));
   ensure_parent(path);
   write_array(file_, path, H5T_NATIVE_DOUBLE, data, shape);
 }
 
-void Hdf5File::write(const std::string& path, const std::vector<std::int64_t>& data, const std::vector<hsize_t>& shape) {
+void Hdf5File::write(const std::string& relative, const std::vector<std::int64_t>& data, const std::vector<hsize_t>& shape) {
+  const std::string path = full(relative);
   hash_ += dataset_hash(path, data.data(), data.size() * sizeof(std::int64_t));
   ensure_parent(path);
   write_array(file_, path, H5T_NATIVE_INT64, data, shape);
@@ -136,19 +139,22 @@ void append_frame_impl(hid_t file, std::map<std::string, hid_t>& open, std::map<
 }
 }  // namespace
 
-void Hdf5File::append_frame(const std::string& path, const std::vector<double>& frame, const std::vector<hsize_t>& shape) {
+void Hdf5File::append_frame(const std::string& relative, const std::vector<double>& frame, const std::vector<hsize_t>& shape) {
+  const std::string path = full(relative);
   ensure_parent(path);
   append_frame_impl(file_, series_, rows_, path, H5T_NATIVE_DOUBLE, frame, shape);
 }
 
-void Hdf5File::append_frame(const std::string& path, const std::vector<std::int64_t>& frame, const std::vector<hsize_t>& shape) {
+void Hdf5File::append_frame(const std::string& relative, const std::vector<std::int64_t>& frame, const std::vector<hsize_t>& shape) {
+  const std::string path = full(relative);
   ensure_parent(path);
   append_frame_impl(file_, series_, rows_, path, H5T_NATIVE_INT64, frame, shape);
 }
 
-void Hdf5File::group(const std::string& path) { ensure_parent(path + "/x"); }
+void Hdf5File::group(const std::string& relative) { ensure_parent(full(relative) + "/x"); }
 
-void Hdf5File::attribute(const std::string& object, const std::string& name, const std::vector<std::string>& values) {
+void Hdf5File::attribute(const std::string& relative, const std::string& name, const std::vector<std::string>& values) {
+  const std::string object = full(relative);
   std::size_t width = 1;
   for (const auto& v : values) width = std::max(width, v.size() + 1);
   std::vector<char> buf(width * values.size(), '\0');
@@ -165,7 +171,8 @@ void Hdf5File::attribute(const std::string& object, const std::string& name, con
   H5Tclose(type);
 }
 
-void Hdf5File::attribute(const std::string& object, const std::string& name, const std::vector<std::int64_t>& values) {
+void Hdf5File::attribute(const std::string& relative, const std::string& name, const std::vector<std::int64_t>& values) {
+  const std::string object = full(relative);
   const hsize_t n = values.size();
   const hid_t space = H5Screate_simple(1, &n, nullptr);
   const hid_t a = H5Acreate_by_name(file_, object.c_str(), name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -175,7 +182,8 @@ void Hdf5File::attribute(const std::string& object, const std::string& name, con
   H5Sclose(space);
 }
 
-void Hdf5File::put(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+void Hdf5File::put(const std::string& relative, const std::vector<double>& data, const std::vector<hsize_t>& shape) {
+  const std::string path = full(relative);
   ensure_parent(path);  // H5Lexists needs the parent groups
   if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) > 0) {
     const hid_t d = H5Dopen2(file_, path.c_str(), H5P_DEFAULT);
@@ -191,10 +199,11 @@ void Hdf5File::put(const std::string& path, const std::vector<double>& data, con
     H5Dclose(d);
     check(H5Ldelete(file_, path.c_str(), H5P_DEFAULT), "replace " + path);
   }
-  write(path, data, shape);
+  write(relative, data, shape);
 }
 
-void Hdf5File::attribute(const std::string& object, const std::string& name, const std::string& value) {
+void Hdf5File::attribute(const std::string& relative, const std::string& name, const std::string& value) {
+  const std::string object = full(relative);
   const hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, value.size() + 1);
   const hid_t space = H5Screate(H5S_SCALAR);
@@ -206,7 +215,8 @@ void Hdf5File::attribute(const std::string& object, const std::string& name, con
   H5Tclose(type);
 }
 
-void Hdf5File::attribute(const std::string& object, const std::string& name, double value) {
+void Hdf5File::attribute(const std::string& relative, const std::string& name, double value) {
+  const std::string object = full(relative);
   const hid_t space = H5Screate(H5S_SCALAR);
   const hid_t a = H5Acreate_by_name(file_, object.c_str(), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0) throw std::runtime_error("HDF5: cannot create attribute " + object + "@" + name);

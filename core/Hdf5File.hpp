@@ -28,6 +28,9 @@ class Hdf5File {
   void attribute(const std::string& object, const std::string& name, const std::vector<std::string>& values);
   void attribute(const std::string& object, const std::string& name, const std::vector<std::int64_t>& values);
   void group(const std::string& path);  // creates it (and its parents) if absent
+  // Every path given to this file from now on is taken relative to `prefix` ("" for the root):
+  // lets one writer (an observer) fill several groups (a sweep's stages).
+  void set_prefix(const std::string& prefix) { prefix_ = prefix; }
   // Writes or rewrites `path`: in place when the shape is unchanged (results that are refreshed
   // at every output), else replacing it.
   void put(const std::string& path, const std::vector<double>& data, const std::vector<hsize_t>& shape);
@@ -45,6 +48,8 @@ class Hdf5File {
   std::map<std::string, hid_t> series_;
   std::map<std::string, hsize_t> rows_;
   std::uint64_t hash_ = 0;
+  std::string prefix_;
+  std::string full(const std::string& path) const { return prefix_.empty() ? path : path == "/" ? prefix_ : prefix_ + path; }
 };
 
 // FNV-1a of a dataset's name (without a leading '/') and its bytes.

@@ -23,9 +23,8 @@ ParticleFrames::ParticleFrames(Hdf5File& out, const Box& box, const HostParticle
   out.group(std::string(root) + "/box");
   out.attribute(std::string(root) + "/box", "dimension", std::vector<std::int64_t>{3});
   out.attribute(std::string(root) + "/box", "boundary", std::vector<std::string>{"periodic", "periodic", "none"});
-  double ztop = 0;
-  for (int i = 0; i < p.n; ++i) ztop = std::max(ztop, p.x(i, 2));
-  out.write(std::string(root) + "/box/edges", std::vector<double>{box.length(0), box.length(1), ztop - box.lo[2]}, {3});
+  // z is not a boundary (a free top): its edge is the box's, 0 unless a scene sets one.
+  out.write(std::string(root) + "/box/edges", std::vector<double>{box.length(0), box.length(1), box.length(2)}, {3});
   const auto order = by_gid(p);
   std::vector<std::int64_t> id, species;
   std::vector<double> radius;

@@ -42,11 +42,32 @@ void read_analysis(ConfigTable t, AnalysisSpec& a) {
   t.reject_unknown();
 }
 
+void read_sweep(ConfigTable t, SweepSpec& s) {
+  t.get("theta_start", s.theta_start, -90, 90);
+  t.get("theta_end", s.theta_end, -90, 90);
+  t.get("step", s.step, 0.001, 45);
+  t.get("fine_step", s.fine_step, 0.001, 45);
+  t.get("fine_below", s.fine_below, -90, 90);
+  t.get("window", s.window, 1, 9e18);
+  t.get("min_windows", s.min_windows, 2, 1e6);
+  t.get("max_windows", s.max_windows, 2, 1e6);
+  t.get("steady_tolerance", s.steady_tolerance, 1e-9, 10);
+  t.get("ke_stop", s.ke_stop, 0, 1e6);
+  t.get("bisections", s.bisections, 0, 60);
+  t.get("raise_step", s.raise_step, 0.001, 45);
+  t.get("raise_max", s.raise_max, -90, 90);
+  t.get("ke_start", s.ke_start, 0, 1e6);
+  if (s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + std::to_string(s.theta_start) + ")");
+  if (s.max_windows < s.min_windows) t.fail("max_windows", "must be >= min_windows");
+  if (s.ke_start <= s.ke_stop) t.fail("ke_start", "must be above ke_stop");
+  t.reject_unknown();
+}
+
 }  // namespace
 
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
   const ConfigDocument doc(text, name, overrides);
-  doc.only_sections({"units", "scene", "contact", "gravity", "run", "output", "analysis"});
+  doc.only_sections({"units", "scene", "contact", "gravity", "run", "output", "analysis", "sweep"});
   RunConfig c;
   c.source = name;
   c.text = doc.effective_text();
@@ -134,6 +155,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   to.reject_unknown();
 
   read_analysis(doc.table("analysis"), c.analysis);
+  read_sweep(doc.table("sweep"), c.sweep);
   return c;
 }
 

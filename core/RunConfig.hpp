@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "analysis/AnalysisSpec.hpp"
+#include "analysis/SweepSpec.hpp"
 #include "core/ChuteScene.hpp"
 #include "core/ConfigReader.hpp"
 #include "core/EngineSetup.hpp"
@@ -32,6 +33,7 @@ struct RunConfig {
   long snapshot_every = 0;     // steps between particle frames (H5MD + XDMF); the final frame always   // steps between checkpoints (a multiple of thermo_every); 0: only at the end
   std::string backend = "default";
   AnalysisSpec analysis;
+  SweepSpec sweep;            // used by `repose sweep` only
 };
 
 // Reads and validates `path`; each override is "dotted.key=toml-value" (from --set).

@@ -1,0 +1,26 @@
+#pragma once
+// The paper's protocol (`repose sweep`): start a chute flowing at theta_start, lower theta stage
+// by stage — each stage continuing from the previous state — and run each angle until the flow is
+// steady or has stopped. The stop angle theta_r is bracketed by the first stopped stage and the
+// last flowing one, then refined by bisection, each trial restarting from the flowing state at the
+// bracket's top. From the pile at rest, theta is then raised until the flow starts again: theta_m.
+//
+#include <ostream>
+#include <string>
+
+#include "core/RunConfig.hpp"
+
+namespace repose {
+
+struct SweepResult {
+  double theta_r_lo = 0, theta_r_hi = 0;  // theta_r in [lo, hi]; lo = hi = 0 if the flow never stopped
+  double theta_m_lo = 0, theta_m_hi = 0;  // theta_m in (lo, hi]
+  int stages = 0;
+};
+
+// Runs the whole protocol; writes c.output (atomically: OUTPUT.partial on failure) with a group
+// per stage (/sweep/stage_K: thermo, analysis, its windows' cumulative analysis, outcome).
+// The protocol's parameters are c.sweep ([sweep] in the configuration).
+SweepResult run_sweep(const RunConfig& c, std::ostream& log);
+
+}  // namespace repose

@@ -1,0 +1,24 @@
+#pragma once
+// The parameters of `repose sweep` ([sweep] in the configuration; analysis/AngleSweep.hpp).
+//   Steady: the window-mean kinetic energy per flowing particle changed by less than
+//   steady_tolerance (relative) between the last two pairs of consecutive windows.
+//   Stopped: the kinetic energy per flowing particle at the end of a window is below ke_stop.
+//   Started (raising theta from rest): it is above ke_start at the end of a window.
+namespace repose {
+
+struct SweepSpec {
+  double theta_start = 24.0, theta_end = 18.0;  // degrees; lowered from start towards end
+  double step = 0.5;          // degrees between stages
+  double fine_step = 0.1;     // ... below fine_below
+  double fine_below = -90.0;  // default: never
+  long window = 20000;        // steps per window of the steady/stopped test
+  int min_windows = 3, max_windows = 25;
+  double steady_tolerance = 0.05;
+  double ke_stop = 1e-6;      // m g d per flowing particle
+  int bisections = 3;
+  double raise_step = 0.5;    // degrees, when raising theta from rest to find theta_m
+  double raise_max = 30.0;
+  double ke_start = 1e-3;
+};
+
+}  // namespace repose

@@ -1,0 +1,69 @@
+#include "core/Pipeline.hpp"
+
+#include <cmath>
+
+#include "core/BuildInfo.hpp"
+#include "core/ExecutionSpaces.hpp"
+#include "core/LammpsData.hpp"
+
+namespace repose {
+
+Scene make_scene(const RunConfig& c, std::ostream& log) {
+  if (c.scene_kind == "lammps_data") {
+    Scene s = read_lammps_data(c.data_file);
+    s.has_floor = !std::isnan(c.floor_z);
+    s.floor_z = c.floor_z;
+    log << "scene: " << s.particles.n << " spheres (" << s.n_base << " frozen) from " << c.data_file << "\n";
+    return s;
+  }
+  return build_chute(c.chute, [&](const std::string& m) { log << m << "\n"; });
+}
+
+namespace {
+
+template <class Space>
+std::unique_ptr<Engine> start_engine(const EngineSetup& s, const HostParticles& p, std::function<void(const std::string&)> w) {
+  return make_engine<Space>(s, p, std::move(w));
+}
+template <class Space>
+std::unique_ptr<Engine> start_engine(const EngineSetup& s, const EngineState& st, std::function<void(const std::string&)> w) {
+  return restore_engine<Space>(s, st, std::move(w));
+}
+
+template <class Space, class Start>
+Pipeline make_pipeline_on(const RunConfig& c, const EngineSetup& s, const Start& start, std::ostream& log) {
+  Pipeline out;
+  out.engine = start_engine<Space>(s, start, [&log](const std::string& m) { log << m << "\n"; });
+  const AnalysisSpec spec = c.analysis;
+  out.new_analysis = [spec](Engine& e) { return make_analysis<Space>(spec, e); };
+  out.analysis = out.new_analysis(*out.engine);
+  return out;
+}
+
+}  // namespace
+
+template <class Start>
+Pipeline make_pipeline(const RunConfig& c, const EngineSetup& s, const Start& start, std::ostream& log) {
+  if (c.backend == "serial") {
+#ifdef KOKKOS_ENABLE_SERIAL
+    return make_pipeline_on<Kokkos::Serial>(c, s, start, log);
+#endif
+  } else if (c.backend == "openmp") {
+#ifdef KOKKOS_ENABLE_OPENMP
+    return make_pipeline_on<Kokkos::OpenMP>(c, s, start, log);
+#endif
+  } else if (c.backend == "cuda") {
+#ifdef KOKKOS_ENABLE_CUDA
+    return make_pipeline_on<Kokkos::Cuda>(c, s, start, log);
+#endif
+  } else {
+    return make_pipeline_on<DefaultSpace>(c, s, start, log);
+  }
+  throw ConfigError(c.source + ": key 'run.backend' is '" + c.backend + "', which this build does not have (" +
+                    build_info().backends + ")");
+}
+
+template Pipeline make_pipeline<HostParticles>(const RunConfig&, const EngineSetup&, const HostParticles&, std::ostream&);
+template Pipeline make_pipeline<EngineState>(const RunConfig&, const EngineSetup&, const EngineState&, std::ostream&);
+
+}  // namespace repose
