@@ -4,7 +4,8 @@ against time (the paper's Fig. 2 for one angle), coordination number z(t) with a
 contacts, the energy ledger, and from the in-situ analysis (when the run had it): the MSD
 (Fig. 3), C(t) and F(t) (Fig. 4), the contact force network (Fig. 5), P(f) overall and
 conditioned on z (Fig. 6), and the depth profiles with mu(I).
-Usage: repose plot OUTPUT.h5 [--out DIR]"""
+For the output of `repose sweep`: the kinetic energy at every angle and tau_c with its fits
+(scripts/repose_sweep.py). Usage: repose plot OUTPUT.h5 [--out DIR]"""
 import argparse
 import os
 import sys
@@ -31,6 +32,12 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     with h5py.File(a.output, "r") as f:
+        stem = os.path.splitext(os.path.basename(a.output))[0]
+        if "sweep" in f:  # written by `repose sweep`
+            sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+            from repose_sweep import sweep_figures
+            sweep_figures(f, a.out, stem, save, plt)
+            return
         if "thermo" not in f:
             sys.exit(f"repose plot: {a.output} has no /thermo group (is it a Repose output?)")
         th = {k: f["thermo"][k][()] for k in f["thermo"]}

@@ -40,3 +40,7 @@ if(REPOSE_PVPYTHON)
   add_test(NAME test_paraview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview/test_paraview.sh $<TARGET_FILE:repose> ${REPOSE_PVPYTHON})
   set_tests_properties(test_paraview PROPERTIES LABELS paraview)
 endif()
+
+# `repose sweep`: theta_r bracketed and bisected, theta_m found by raising, the tau_c fits plotted.
+add_test(NAME test_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_sweep PROPERTIES LABELS cli)

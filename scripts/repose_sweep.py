@@ -1,0 +1,143 @@
+"""The sweep's figures and fits (imported by repose_plot.py): kinetic energy against time at each
+angle (the paper's Fig. 2), tau_c against theta with the fits tau_c ~ (theta - theta_r)^-gamma
+and tau_c ~ tau_0 exp(A (theta - theta_r)^-p) (Fig. 7), with error bars from a block bootstrap.
+
+tau_c: the first lag at which C(t)/C(0) of v_z falls below 1/e (linear interpolation between the
+correlator's lags), from the stage's final correlator. Error bars: each stage's windows are the
+blocks; a bootstrap sample draws as many windows with replacement, sums their correlator sums
+and origins (differences of the cumulative per-window results; lags longer than a window mix
+neighbouring blocks, which the bootstrap then treats as independent) and recomputes tau_c; the
+fits are repeated on every bootstrap sample, and the quoted errors are the standard deviations."""
+import numpy as np
+
+RESAMPLES = 200
+
+
+def tau_of(lag, c):
+    """First crossing of c/c(0) below 1/e, interpolated; nan if none."""
+    if len(c) < 2 or not c[0] > 0:
+        return np.nan
+    r = c / c[0]
+    below = np.nonzero(r < np.exp(-1.0))[0]
+    if len(below) == 0 or below[0] == 0:
+        return np.nan
+    k = below[0]
+    t0, t1, r0, r1 = lag[k - 1], lag[k], r[k - 1], r[k]
+    return t0 + (np.exp(-1.0) - r0) * (t1 - t0) / (r1 - r0)
+
+
+def window_blocks(stage):
+    """Per-window (sums, origins) of C_z on the final lag grid (a window's lags are a prefix)."""
+    final = stage["analysis/vacf"]
+    lag = final["lag_time"][()]
+    sums, origins = [], []
+    prev_s, prev_o = np.zeros(len(lag)), np.zeros(len(lag))
+    names = sorted(stage["windows"], key=lambda k: int(k.split("_")[1])) if "windows" in stage else []
+    for w in names:
+        v = stage["windows"][w]["analysis/vacf"]
+        n = len(v["lag_time"])
+        s, o = np.zeros(len(lag)), np.zeros(len(lag))
+        o[:n] = v["origins"][()]
+        s[:n] = v["z"][()] * o[:n]
+        sums.append(s - prev_s)
+        origins.append(o - prev_o)
+        prev_s, prev_o = s, o
+    return lag, np.array(sums), np.array(origins)
+
+
+def stage_tau(stage, rng):
+    lag, sums, origins = window_blocks(stage)
+    v = stage["analysis/vacf"]
+    tau = tau_of(v["lag_time"][()], v["z"][()])
+    samples = []
+    if len(sums) >= 2:
+        for _ in range(RESAMPLES):
+            pick = rng.integers(0, len(sums), len(sums))
+            o = origins[pick].sum(axis=0)
+            ok = o > 0
+            samples.append(tau_of(lag[ok], sums[pick].sum(axis=0)[ok] / o[ok]))
+    return tau, np.array(samples)
+
+
+def fit_power(x, tau):
+    """ln tau = c - gamma ln x: returns gamma."""
+    slope, _ = np.polyfit(np.log(x), np.log(tau), 1)
+    return -slope
+
+
+def fit_vf(x, tau):
+    """ln tau = ln tau0 + A x^-p, p on a grid, (ln tau0, A) by least squares: returns (A, p, tau0)."""
+    best = None
+    for p in np.linspace(0.05, 2.0, 196):
+        design = np.vstack([np.ones_like(x), x ** -p]).T
+        coef, res, *_ = np.linalg.lstsq(design, np.log(tau), rcond=None)
+        r = float(res[0]) if len(res) else float(np.sum((design @ coef - np.log(tau)) ** 2))
+        if best is None or r < best[0]:
+            best = (r, coef[1], p, np.exp(coef[0]))
+    return best[1], best[2], best[3]
+
+
+def sweep_figures(f, out, stem, save, plt):
+    sw = f["sweep"]
+    theta_r = 0.5 * (sw.attrs["theta_r_lo"] + sw.attrs["theta_r_hi"])
+    stages = sorted((k for k in sw if k.startswith("stage_")), key=lambda k: int(k.split("_")[1]))
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k in stages:
+        st = sw[k]
+        ax.semilogy(st["thermo/time"][()], st["thermo/ke_trans"][()], label=f"{st.attrs['theta']:.2f} ({st.attrs['outcome'].decode() if isinstance(st.attrs['outcome'], bytes) else st.attrs['outcome']})")
+    ax.set_xlabel(r"$t / \tau$")
+    ax.set_ylabel(r"kinetic energy per flowing particle $[m g d]$")
+    ax.legend(fontsize=6, ncol=2)
+    save(fig, out, f"{stem}_sweep_kinetic_energy")
+
+    rng = np.random.default_rng(1)
+    rows = []
+    for k in stages:
+        st = sw[k]
+        outcome = st.attrs["outcome"]
+        outcome = outcome.decode() if isinstance(outcome, bytes) else outcome
+        if outcome in ("stopped", "started") or "analysis/vacf" not in st or st.attrs["theta"] <= theta_r:
+            continue
+        tau, samples = stage_tau(st, rng)
+        if np.isfinite(tau):
+            rows.append((st.attrs["theta"], tau, samples))
+    lines = [f"theta_r in [{sw.attrs['theta_r_lo']:.4f}, {sw.attrs['theta_r_hi']:.4f}] deg (fits use the midpoint {theta_r:.4f})",
+             "theta  tau_c  error"]
+    for th, tau, s in rows:
+        lines.append(f"{th:.4f}  {tau:.5g}  {np.nanstd(s) if len(s) else float('nan'):.3g}")
+    fig, ax = plt.subplots(figsize=(5, 4))
+    if rows:
+        th = np.array([r[0] for r in rows])
+        tau = np.array([r[1] for r in rows])
+        err = np.array([np.nanstd(r[2]) if len(r[2]) else np.nan for r in rows])
+        ax.errorbar(th - theta_r, tau, yerr=err, fmt="o", label=r"$\tau_c$")
+        x = th - theta_r
+        if len(rows) >= 3:
+            gamma = fit_power(x, tau)
+            a, p, tau0 = fit_vf(x, tau)
+            boot = []
+            for b in range(RESAMPLES):
+                tb = np.array([r[2][b] if len(r[2]) > b else r[1] for r in rows])
+                if np.all(np.isfinite(tb)) and np.all(tb > 0):
+                    boot.append((fit_power(x, tb),) + fit_vf(x, tb)[:2])
+            boot = np.array(boot) if boot else np.full((1, 3), np.nan)
+            xs = np.linspace(x.min(), x.max(), 100)
+            ax.plot(xs, np.exp(np.polyfit(np.log(x), np.log(tau), 1)[1]) * xs ** -gamma, "--",
+                    label=rf"$(\theta-\theta_r)^{{-\gamma}}$, $\gamma$ = {gamma:.2f} $\pm$ {np.nanstd(boot[:, 0]):.2f}")
+            ax.plot(xs, tau0 * np.exp(a * xs ** -p), ":",
+                    label=rf"VF: A = {a:.2f} $\pm$ {np.nanstd(boot[:, 1]):.2f}, p = {p:.2f} $\pm$ {np.nanstd(boot[:, 2]):.2f}")
+            lines.append(f"power law: gamma = {gamma:.4f} +- {np.nanstd(boot[:, 0]):.4f}")
+            lines.append(f"Vogel-Fulcher: A = {a:.4f} +- {np.nanstd(boot[:, 1]):.4f}, p = {p:.4f} +- {np.nanstd(boot[:, 2]):.4f}, tau0 = {tau0:.4g}")
+            lines.append(f"(paper: gamma ~ 0.65, A ~ 0.66, p ~ 0.39; {len(boot)} bootstrap fits)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.legend(fontsize=7)
+    ax.set_xlabel(r"$\theta - \theta_r$ [deg]")
+    ax.set_ylabel(r"$\tau_c$ $[\sqrt{d/g}]$")
+    save(fig, out, f"{stem}_tau_c")
+    import os
+    path = os.path.join(out, f"{stem}_tau_c.txt")
+    with open(path, "w") as t:
+        t.write("\n".join(lines) + "\n")
+    print(f"wrote {path}")
+    print("\n".join(lines))

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# `repose sweep` end to end on a small chute: theta lowered 24 -> 6 deg in steps of 6 until the
+# flow stops, theta_r bracketed and bisected, theta raised from the pile at rest until it flows
+# again; checks the bracket arithmetic, that every stopped stage ended below ke_stop and every
+# bracket top still flowed, that theta_m >= theta_r (a pile restarts only above where it
+# stopped), and that `repose plot` makes the sweep's figures and the tau_c fits.
+#   test_sweep.sh REPOSE_BINARY
+set -euo pipefail
+repose=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cat > "$tmp/sweep.toml" <<TOML
+[scene]
+lx = 8.0
+ly = 5.0
+n_flowing = 400
+[run]
+thermo_every = 1000
+[analysis]
+correlate_every = 50
+force_every = 100
+[sweep]
+theta_start = 24.0
+theta_end = 6.0
+step = 6.0
+window = 8000
+min_windows = 3
+max_windows = 8
+bisections = 2
+raise_step = 3.0
+ke_stop = 5e-5
+ke_start = 1e-2
+[output]
+file = "$tmp/sweep.h5"
+TOML
+OMP_NUM_THREADS=2 OMP_PROC_BIND=false "$repose" sweep "$tmp/sweep.toml" > "$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
+grep "theta_r in" "$tmp/log"
+/usr/bin/python3 - "$tmp/sweep.h5" <<'PY'
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+sw = f["sweep"]
+lo, hi = sw.attrs["theta_r_lo"], sw.attrs["theta_r_hi"]
+mlo, mhi = sw.attrs["theta_m_lo"], sw.attrs["theta_m_hi"]
+assert lo < hi and abs((hi - lo) - 6.0 / 2 ** 2) < 1e-9, (lo, hi)
+assert mhi > mlo >= lo, (mlo, mhi, lo)
+stages = {k: sw[k] for k in sw if k.startswith("stage_")}
+def outcome(s):
+    o = s.attrs["outcome"]
+    return o.decode() if isinstance(o, bytes) else o
+for name, s in stages.items():
+    ke = s["thermo/ke_trans"][()]
+    if outcome(s) == "stopped":
+        assert ke[-1] < sw.attrs["ke_stop"], (name, ke[-1])
+    assert "analysis/vacf/z" in s and "windows/w_0/analysis/msd/z" in s, name
+at = {round(float(s.attrs["theta"]), 6): outcome(s) for s in stages.values() if s.attrs["theta"] <= hi + 1e-9}
+assert at[round(float(lo), 6)] == "stopped" and at[round(float(hi), 6)] != "stopped", at
+print("sweep ok:", len(stages), "stages; theta_r in", (lo, hi), "theta_m in", (mlo, mhi))
+PY
+"$repose" plot "$tmp/sweep.h5" --out "$tmp/plots" > "$tmp/plot.log" 2>&1 || { cat "$tmp/plot.log"; exit 1; }
+for fig in sweep_kinetic_energy tau_c; do
+  [[ -s $tmp/plots/sweep_$fig.png && -s $tmp/plots/sweep_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
+done
+grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"; cat "$tmp/plots/sweep_tau_c.txt"; exit 1; }
