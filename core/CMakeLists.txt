@@ -2,6 +2,7 @@ add_library(repose_core
   AtomicFile.cpp
   BuildInfo.cpp
   Checkpoint.cpp
+  CheckpointFile.cpp
   ChuteScene.cpp
   ConfigReader.cpp
   Hdf5File.cpp

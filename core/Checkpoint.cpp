@@ -5,12 +5,11 @@
 
 #include "core/AtomicFile.hpp"
 #include "core/BuildInfo.hpp"
+#include "core/CheckpointFile.hpp"
 
 namespace repose {
 
 namespace {
-
-constexpr const char* checkpoint_format = "repose-checkpoint-1";
 
 std::vector<double> flat3(const HostParticles::View<double* [3]>& v) {
   std::vector<double> out(3 * v.extent(0));
@@ -26,11 +25,6 @@ void unflat3(const Hdf5Reader& in, const std::string& name, const HostParticles:
     for (int d = 0; d < 3; ++d) v(i, d) = x[3 * i + d];
 }
 
-std::string hex(std::uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 void write_particles(Hdf5File& out, const HostParticles& p) {
   const hsize_t n = hsize_t(p.n);
@@ -73,7 +67,7 @@ HostParticles read_particles(const Hdf5Reader& in) {
 
 void write_checkpoint(const std::string& path, const Checkpoint& c, const std::function<void(Hdf5File&)>& extra) {
   write_atomically(path, [&](const std::string& tmp) {
-    Hdf5File out(tmp);
+    Hdf5File out(tmp, checkpoint_userblock);
     const EngineState& s = c.state;
     write_particles(out, s.particles);
     const hsize_t n = hsize_t(s.particles.n);
@@ -94,20 +88,15 @@ void write_checkpoint(const std::string& path, const Checkpoint& c, const std::f
     out.attribute("/", "format", checkpoint_format);
     out.attribute("/", "config", c.config);
     out.attribute("/", "repose_version", build_info().version);
-    out.attribute("/", "content_hash", hex(out.content_hash()));
+    out.attribute("/", "content_hash", hex64(out.content_hash()));
     out.close();
+    seal_checkpoint(tmp);
   });
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
+  verify_checkpoint(path);
   const Hdf5Reader in(path);
-  std::string f;
-  try { f = in.attribute("/", "format"); } catch (const std::exception&) {}
-  if (f != checkpoint_format)
-    throw std::runtime_error(path + ": not a Repose checkpoint (format '" + f + "', expected '" + checkpoint_format + "')");
-  const std::string expected = in.attribute("/", "content_hash"), found = hex(in.content_hash());
-  if (expected != found)
-    throw std::runtime_error(path + ": checkpoint is corrupt (content hash " + found + ", written as " + expected + ")");
   Checkpoint c;
   c.config = in.attribute("/", "config");
   EngineState& s = c.state;

@@ -10,8 +10,11 @@ void check(herr_t status, const std::string& what) {
 }
 }  // namespace
 
-Hdf5File::Hdf5File(const std::string& path) {
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+Hdf5File::Hdf5File(const std::string& path, hsize_t userblock) {
+  const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  if (userblock > 0) H5Pset_userblock(fcpl, userblock);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  H5Pclose(fcpl);
   if (file_ < 0) throw std::runtime_error(path + ": cannot create HDF5 file");
 }
 

@@ -12,7 +12,9 @@ namespace repose {
 
 class Hdf5File {
  public:
-  explicit Hdf5File(const std::string& path);  // creates (truncates)
+  // Creates (truncates) `path`; userblock > 0 reserves that many bytes (a power of two >= 512)
+  // at the start of the file that HDF5 ignores (checkpoints keep a checksum there).
+  explicit Hdf5File(const std::string& path, hsize_t userblock = 0);
   ~Hdf5File();
   Hdf5File(const Hdf5File&) = delete;
   Hdf5File& operator=(const Hdf5File&) = delete;

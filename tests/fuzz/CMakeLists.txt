@@ -1,0 +1,39 @@
+# Fuzz targets (libFuzzer, Debian's clang): a project of its own, since they need clang while the
+# main build may use any compiler. They build only the Kokkos-free readers.
+#   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ && cmake --build build/fuzz
+#   ctest --test-dir build/fuzz   (every stored case, then 30 s of fuzzing per target)
+cmake_minimum_required(VERSION 3.20)
+project(repose_fuzz C CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+enable_testing()
+find_package(tomlplusplus REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)
+set(HDF5_PREFER_PARALLEL ON)
+find_package(HDF5 REQUIRED COMPONENTS C)
+set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+set(flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g -O1)
+
+add_executable(fuzz_config fuzz_config.cpp ${root}/core/ConfigReader.cpp)
+add_executable(fuzz_checkpoint fuzz_checkpoint.cpp ${root}/core/CheckpointFile.cpp ${root}/core/Hdf5File.cpp
+               ${root}/core/Hdf5Reader.cpp)
+foreach(t fuzz_config fuzz_checkpoint)
+  target_include_directories(${t} PRIVATE ${root} ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(${t} PRIVATE OMPI_SKIP_MPICXX=1)
+  target_compile_options(${t} PRIVATE ${flags})
+  target_link_options(${t} PRIVATE ${flags})
+endforeach()
+target_link_libraries(fuzz_config PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(fuzz_checkpoint PRIVATE ${HDF5_C_LIBRARIES} MPI::MPI_C)
+
+set(FUZZ_SECONDS 30 CACHE STRING "seconds of fuzzing per target in ctest")
+foreach(t config checkpoint)
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+  # Every stored case (seeds, and every crash ever found) runs as a regression test.
+  add_test(NAME fuzz_${t}_cases COMMAND fuzz_${t} -runs=0 ${corpus})
+  # Bounded fuzzing from the stored cases; new inputs go to a scratch folder, not the repository.
+  add_test(NAME fuzz_${t} COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+           $<TARGET_FILE:fuzz_${t}> -max_total_time=${FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+           ${CMAKE_CURRENT_BINARY_DIR}/scratch_${t} ${corpus})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/scratch_${t})
+endforeach()
