@@ -165,6 +165,8 @@ void write_attributes(Hdf5File& out, const RunConfig& c, const Engine& engine) {
   out.attribute("/", "mpi", b.mpi_library);
   out.attribute("/", "config", c.text);
   out.attribute("/", "units", "reduced: d = m = g = 1");
+  out.attribute("/", "host_threads", double(Kokkos::DefaultHostExecutionSpace().concurrency()));
+  out.attribute("/", "mpi_ranks", 1.0);  // one process: domain decomposition is not there yet
 }
 
 // OUTPUT.h5 -> OUTPUT.xdmf (OUTPUT.xdmf beside any other name).
