@@ -1,5 +1,6 @@
 #include "core/Hdf5File.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace repose {
@@ -44,33 +45,7 @@ hid_t Hdf5File::ensure_parent(const std::string& path) {
   return file_;
 }
 
-void Hdf5File::append(const std::string& relative, double value) {
-  const std::string path = full(relative);
-  auto it = series_.find(path);
-  if (it == series_.end()) {
-    ensure_parent(path);
-    hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 256;
-    const hid_t space = H5Screate_simple(1, &dims, &maxdims);
-    const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_chunk(plist, 1, &chunk);
-    const hid_t d = H5Dcreate2(file_, path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-    H5Pclose(plist);
-    H5Sclose(space);
-    if (d < 0) throw std::runtime_error("HDF5: cannot create dataset " + path);
-    it = series_.emplace(path, d).first;
-    rows_[path] = 0;
-  }
-  hsize_t& n = rows_[path];
-  const hsize_t size = n + 1, start = n, count = 1;
-  check(H5Dset_extent(it->second, &size), "extend " + path);
-  const hid_t fspace = H5Dget_space(it->second);
-  H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr);
-  const hid_t mspace = H5Screate_simple(1, &count, nullptr);
-  check(H5Dwrite(it->second, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, &value), "append to " + path);
-  H5Sclose(mspace);
-  H5Sclose(fspace);
-  n = size;
-}
+void Hdf5File::append(const std::string& relative, double value) { append_frame(relative, std::vector<double>{value}, {}); }
 
 template <class T>
 static void write_array(hid_t file, const std::string& path, hid_t type, const std::vector<T>& data,
@@ -112,8 +87,11 @@ namespace {
 template <class T>
 void append_frame_impl(hid_t file, std::map<std::string, hid_t>& open, std::map<std::string, hsize_t>& rows, const std::string& path,
                        hid_t type, const std::vector<T>& frame, const std::vector<hsize_t>& shape) {
-  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
-  for (hsize_t d : shape) { dims.push_back(d); maxdims.push_back(d); chunk.push_back(d); }
+  // Chunks of about 256 values: whole frames, or 256 rows of a scalar series.
+  hsize_t frame = 1;
+  for (hsize_t d : shape) frame *= d;
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(1, 256 / std::max<hsize_t>(frame, 1))};
+  for (hsize_t d : shape) { dims.push_back(d); maxdims.push_back(d); chunk.push_back(std::max<hsize_t>(d, 1)); }
   auto it = open.find(path);
   if (it == open.end()) {
     const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), maxdims.data());
