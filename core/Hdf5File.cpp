@@ -88,9 +88,9 @@ template <class T>
 void append_frame_impl(hid_t file, std::map<std::string, hid_t>& open, std::map<std::string, hsize_t>& rows, const std::string& path,
                        hid_t type, const std::vector<T>& frame, const std::vector<hsize_t>& shape) {
   // Chunks of about 256 values: whole frames, or 256 rows of a scalar series.
-  hsize_t frame = 1;
-  for (hsize_t d : shape) frame *= d;
-  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(1, 256 / std::max<hsize_t>(frame, 1))};
+  hsize_t values = 1;
+  for (hsize_t d : shape) values *= d;
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(1, 256 / std::max<hsize_t>(values, 1))};
   for (hsize_t d : shape) { dims.push_back(d); maxdims.push_back(d); chunk.push_back(std::max<hsize_t>(d, 1)); }
   auto it = open.find(path);
   if (it == open.end()) {
