@@ -78,7 +78,7 @@ class DynamicsObserver final : public Observer<Space> {
     write_correlator(out, "/analysis/vacf", vacf_);
   }
 
- private:
+  // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
   // Mass and x-momentum of the flowing particles per depth bin.
   void mean_flow(const SampleView<Space>& s) {
     const auto flow = flow_;
@@ -96,7 +96,9 @@ class DynamicsObserver final : public Observer<Space> {
   }
 
   void signals(const SampleView<Space>& s) {
-    const auto x = s.p.x, v = s.p.v, origin = origin_, msd = msd_signal_, vacf = vacf_signal_, flow = flow_;
+    // One type per declaration (nvcc insists that every auto in one declaration deduce alike).
+    const auto x = s.p.x, v = s.p.v;
+    const auto origin = origin_, msd = msd_signal_, vacf = vacf_signal_, flow = flow_;
     const auto image = s.p.image;
     const auto gid = s.p.gid;
     const auto item = index_.of_gid;
@@ -118,6 +120,7 @@ class DynamicsObserver final : public Observer<Space> {
     });
   }
 
+ private:
   void write_correlator(Hdf5File& out, const std::string& group, const ParticleCorrelator<Space>& c) const {
     std::vector<double> t;
     for (long lag : c.lags()) t.push_back(lag * dt_sample_);

@@ -84,7 +84,7 @@ class ForceDistributionObserver final : public Observer<Space> {
     }
   }
 
- private:
+  // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
   void histogram(const SampleView<Space>& s, double inv_mean, int cls) {
     const auto count = s.list.count;
     const auto pf = s.stats.pair_force;
@@ -102,6 +102,7 @@ class ForceDistributionObserver final : public Observer<Space> {
     });
   }
 
+ private:
   AnalysisSpec spec_;
   Kokkos::View<long**, typename Space::memory_space> counts_;  // (class, [below 0, bins..., above max])
   long configs_[classes] = {0, 0, 0};

@@ -19,6 +19,13 @@ enum class CorrelationKind { Product, SquareDifference };
 
 constexpr int max_correlator_levels = 40;
 
+// Per level, the ring slot of the newest value and whether it starts a group of m (passed to
+// the store kernel by value; a namespace-scope type, as nvcc requires for lambda captures).
+struct LevelRing {
+  int pos[max_correlator_levels];
+  int group_start[max_correlator_levels];
+};
+
 template <class Space>
 class ParticleCorrelator {
  public:
@@ -71,11 +78,11 @@ class ParticleCorrelator {
     schedule_.restore(in.integers(g + "/samples").at(0));
   }
 
- private:
+  // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
   // Pushes the new sample through the levels it feeds: level l + 1 gets the mean (or the first)
   // of each m consecutive level-l values.
   void store(const Signal& signal, int fed) {
-    struct Ring { int pos[max_correlator_levels]; int group_start[max_correlator_levels]; } ring;
+    LevelRing ring;
     const int m = schedule_.spec().combine;
     for (int l = 0; l < fed; ++l) {
       const long k = schedule_.count_after(l) - 1;
@@ -136,6 +143,7 @@ class ParticleCorrelator {
     }
   }
 
+ private:
   template <class T, class F>
   std::vector<T> collect(F value, int) const {
     std::vector<T> out;

@@ -73,7 +73,7 @@ class ProfileObserver final : public Observer<Space> {
   DepthProfiles result() const;
   const DepthBins& bins() const { return bins_; }
 
- private:
+  // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
   void particles(const SampleView<Space>& s) {
     using namespace profile;
     const auto sums = sums_;
@@ -131,6 +131,7 @@ class ProfileObserver final : public Observer<Space> {
     diameter_ = n > 0 ? diam / n : 0.0;
   }
 
+ private:
   int every_;
   DepthBins bins_;
   Kokkos::View<double**, typename Space::memory_space> sums_;  // (bin, profile::Field)
