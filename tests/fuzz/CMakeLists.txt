@@ -26,19 +26,22 @@ endforeach()
 target_link_libraries(fuzz_config PRIVATE tomlplusplus::tomlplusplus)
 target_link_libraries(fuzz_checkpoint PRIVATE ${HDF5_C_LIBRARIES} MPI::MPI_C)
 
-set(FUZZ_SECONDS 30 CACHE STRING "seconds of fuzzing per target in ctest")
-# HDF5 1.10.8 itself leaks 56 bytes in H5Fopen when a (sealed) file has a malformed root object
-# header — found by fuzz_checkpoint, kept as corpus/checkpoint/hdf5-leak-malformed-root-header —
-# so leak detection is off for that target; it is on for fuzz_config.
-set(leaks_config 1)
-set(leaks_checkpoint 0)
+# Fuzzing in ctest is a fixed number of runs from a fixed seed, so that a CI result repeats.
+set(FUZZ_RUNS 60000 CACHE STRING "fuzzing runs per target in ctest")
+# Behind the seal, HDF5 1.10.8 itself leaks (56 bytes in H5Fopen on a malformed root object
+# header) and asks malloc for absurd sizes (H5C_protect on a malformed header), found by
+# fuzz_checkpoint and kept as cases: for that target leaks are not reported and a huge malloc
+# returns NULL, as it does outside the sanitizer (HDF5 then fails the open, and Repose refuses the
+# file). fuzz_config keeps every check.
+set(asan_config "detect_leaks=1")
+set(asan_checkpoint "detect_leaks=0:allocator_may_return_null=1")
 foreach(t config checkpoint)
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
   # Every stored case (seeds, and every crash ever found) runs as a regression test.
-  add_test(NAME fuzz_${t}_cases COMMAND fuzz_${t} -detect_leaks=${leaks_${t}} -runs=0 ${corpus})
+  add_test(NAME fuzz_${t}_cases COMMAND fuzz_${t} -runs=0 ${corpus})
   # Bounded fuzzing from the stored cases; new inputs go to a scratch folder, not the repository.
-  add_test(NAME fuzz_${t} COMMAND fuzz_${t} -detect_leaks=${leaks_${t}} -max_total_time=${FUZZ_SECONDS} -timeout=10
-           -rss_limit_mb=2048 ${CMAKE_CURRENT_BINARY_DIR}/scratch_${t} ${corpus})
-  set_tests_properties(fuzz_${t}_cases fuzz_${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=${leaks_${t}}")
+  add_test(NAME fuzz_${t} COMMAND fuzz_${t} -seed=1 -runs=${FUZZ_RUNS} -timeout=10 -rss_limit_mb=2048
+           ${CMAKE_CURRENT_BINARY_DIR}/scratch_${t} ${corpus})
+  set_tests_properties(fuzz_${t}_cases fuzz_${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=${asan_${t}}")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/scratch_${t})
 endforeach()
