@@ -9,6 +9,7 @@
 #include "core/NumericalError.hpp"
 #include "core/RunConfig.hpp"
 #include "core/Simulation.hpp"
+#include "parallel/MpiWorld.hpp"
 #include "analysis/AngleSweep.hpp"
 
 namespace {
@@ -31,12 +32,34 @@ int guarded(F work) {
   }
 }
 
+// Under mpirun: MPI around the run; a rank that fails stops the whole job with its exit code
+// (the others would wait for it forever), after printing its message.
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv) : on_(repose::launched_by_mpirun()) {
+    if (on_) MPI_Init(&argc, &argv);
+  }
+  ~MpiSession() {
+    if (on_) MPI_Finalize();
+  }
+  int finish(int code) const {
+    if (on_ && code != 0 && repose::mpi_world().size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+    return code;
+  }
+
+ private:
+  bool on_;
+};
+
 int run_command(const std::string& config, const std::vector<std::string>& overrides, bool resume) {
   return guarded([&] { repose::run_simulation(repose::load_config(config, overrides), std::cout, resume); });
 }
 
 int sweep_command(const std::string& config, const std::vector<std::string>& overrides) {
-  return guarded([&] { repose::run_sweep(repose::load_config(config, overrides), std::cout); });
+  return guarded([&] {
+    if (repose::mpi_world().size > 1) throw repose::ConfigError(config + ": `repose sweep` runs on one process; start it without mpirun");
+    repose::run_sweep(repose::load_config(config, overrides), std::cout);
+  });
 }
 
 int plot_command(const std::string& output, const std::string& dir) {
@@ -82,13 +105,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (app.got_subcommand(plot)) return plot_command(output, outdir);
-  if (app.got_subcommand(run)) {
-    Kokkos::ScopeGuard kokkos(argc, argv);
-    return run_command(config, overrides, resume);
-  }
-  if (app.got_subcommand(sweep)) {
-    Kokkos::ScopeGuard kokkos(argc, argv);
-    return sweep_command(config, overrides);
+  if (app.got_subcommand(run) || app.got_subcommand(sweep)) {
+    MpiSession mpi(argc, argv);
+    int code = 0;
+    {
+      Kokkos::ScopeGuard kokkos(argc, argv);
+      code = app.got_subcommand(run) ? run_command(config, overrides, resume) : sweep_command(config, overrides);
+    }
+    return mpi.finish(code);
   }
   std::cout << app.help();
   return 0;

@@ -10,3 +10,6 @@ target_compile_definitions(bench_chute PRIVATE REPOSE_LAMMPS="${REPOSE_LAMMPS_EX
 
 add_executable(bench_analysis bench_analysis.cpp)
 target_link_libraries(bench_analysis PRIVATE repose_core)
+
+add_executable(bench_scaling bench_scaling.cpp)
+target_link_libraries(bench_scaling PRIVATE repose_core MPI::MPI_C)

@@ -16,6 +16,8 @@ add_library(repose_core
   ../analysis/AngleSweep.cpp
   ../analysis/MakeAnalysis.cpp
   ../analysis/PairCorrelator.cpp
+  ../parallel/Decomposition.cpp
+  ../parallel/GatherState.cpp
 )
 add_library(Repose::core ALIAS repose_core)
 target_include_directories(repose_core PUBLIC

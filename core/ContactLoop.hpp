@@ -41,6 +41,12 @@ struct ContactStats {
     max_overlap = View<double*>("max_overlap", n);
     wall_shear = View<double** [3]>("wall_shear", n, max_walls);
   }
+
+  // The per-particle by-products that follow a particle when it is reordered or migrates.
+  template <class Visit>
+  void for_each_field(Visit&& visit) {
+    visit(elastic); visit(dissipated); visit(contacts); visit(max_overlap); visit(wall_shear);
+  }
 };
 
 template <class View>

@@ -1,6 +1,9 @@
 #pragma once
 // Everything an engine needs besides the particles: box, gravity, contact law and its parameters,
 // walls, time step and neighbour skin. Filled from the run configuration (core/Config.hpp).
+#include <mpi.h>
+
+#include <array>
 #include <string>
 #include <vector>
 
@@ -10,6 +13,14 @@
 #include "physics/PlaneWall.hpp"
 
 namespace repose {
+
+// Domain decomposition over MPI (parallel/): comm = MPI_COMM_NULL (the default) runs the whole
+// box in this process; otherwise the ranks of comm share it on a grid (px, py), {0, 0} = chosen
+// from the rank count and the box.
+struct ParallelSetup {
+  MPI_Comm comm = MPI_COMM_NULL;
+  std::array<int, 2> grid{0, 0};
+};
 
 struct EngineSetup {
   Box box;
@@ -25,6 +36,7 @@ struct EngineSetup {
   double viscous_drag = 0.0;
   int check_every = 100;               // steps between overlap checks (NaN is checked every step)
   int sort_every = 20;                 // neighbour builds between spatial sorts of the particles; 0: never
+  ParallelSetup parallel;
 };
 
 // One line of thermodynamic output and the energy ledger (flowing particles only).

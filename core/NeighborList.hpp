@@ -15,6 +15,13 @@
 
 namespace repose {
 
+// Where a list looks for neighbours: the periodic box (one process), or a process's subdomain
+// widened by the interaction range on each side, not periodic (its ghosts are periodic images).
+struct BinRegion {
+  double lo[2], len[2];
+  bool periodic;
+};
+
 template <class Space>
 struct NeighborList {
   using memory_space = typename Space::memory_space;
@@ -34,18 +41,24 @@ struct NeighborList {
   int ncell[3] = {1, 1, 1};
   double cutoff = 0;
 
+  // One process: the periodic box, every particle at its position.
   void build(const Particles<Space>& p, const Box& box) {
+    build(p, BinRegion{{box.lo[0], box.lo[1]}, {box.length(0), box.length(1)}, true}, p.x, box, max_radius(p));
+  }
+
+  // Rows for the owned particles [0, p.n); partners among the owned particles and the ghosts,
+  // binned at the positions xb in `region`; rmax: the largest radius anywhere (all processes).
+  void build(const Particles<Space>& p, const BinRegion& region, const View<double* [3]>& xb, const Box& box, double rmax) {
     Kokkos::Profiling::pushRegion("repose::NeighborList::build");
-    const double rmax = max_radius(p);
     cutoff = 2.0 * rmax + skin;
     for (int d = 0; d < 2; ++d) {
-      if (box.length(d) < 2.0 * cutoff)
+      if (region.periodic && box.length(d) < 2.0 * cutoff)
         throw std::runtime_error("box length " + std::to_string(box.length(d)) + " in " +
                                  std::string(1, "xy"[d]) + " is below twice the interaction range " + std::to_string(cutoff) +
                                  "; enlarge the box or reduce the skin");
     }
     double zlo = 0;
-    bin(p, box, zlo);
+    bin(p, region, xb, zlo);
     // The previous rows become the spare set, whose springs carry_history() reads.
     const bool have_old = builds > 0 && with_history;
     std::swap(count, old_count_);
@@ -56,7 +69,7 @@ struct NeighborList {
     do {
       if (needed > max_neighbors) max_neighbors = needed + needed / 4 + 4;
       ensure(neigh, "neigh", p.n, max_neighbors);
-      needed = fill(p, box, zlo);
+      needed = fill(p, region, xb, box, zlo);
     } while (needed > max_neighbors);
     sort_rows(p);
     if (with_history) carry_history(p, have_old);
@@ -82,32 +95,34 @@ struct NeighborList {
     return r;
   }
 
-  // Counting sort of particles into cells (x, y periodic; z from the lowest particle up).
-  void bin(const Particles<Space>& p, const Box& box, double& zlo) {
-    auto x = p.x;
+  // Counting sort of the owned particles and the ghosts into cells of the region (z from the
+  // lowest particle up).
+  void bin(const Particles<Space>& p, const BinRegion& region, const View<double* [3]>& xb, double& zlo) {
+    const auto x = xb;
+    const int nbin = p.n + p.n_ghost;
     double zmin = 0, zmax = 0;
-    Kokkos::parallel_reduce("repose::zmin", Kokkos::RangePolicy<Space>(0, p.n),
+    Kokkos::parallel_reduce("repose::zmin", Kokkos::RangePolicy<Space>(0, nbin),
         KOKKOS_LAMBDA(int i, double& m) { if (x(i, 2) < m) m = x(i, 2); }, Kokkos::Min<double>(zmin));
-    Kokkos::parallel_reduce("repose::zmax", Kokkos::RangePolicy<Space>(0, p.n),
+    Kokkos::parallel_reduce("repose::zmax", Kokkos::RangePolicy<Space>(0, nbin),
         KOKKOS_LAMBDA(int i, double& m) { if (x(i, 2) > m) m = x(i, 2); }, Kokkos::Max<double>(zmax));
     if (!std::isfinite(zmin) || !std::isfinite(zmax))
       throw std::runtime_error("non-finite particle position while binning (see the NaN check)");
     zlo = zmin;
-    for (int d = 0; d < 2; ++d) ncell[d] = std::max(1, int(box.length(d) / cutoff));
+    for (int d = 0; d < 2; ++d) ncell[d] = std::max(1, int(region.len[d] / cutoff));
     ncell[2] = std::max(1, int((zmax - zmin) / cutoff) + 1);
     const int nx = ncell[0], ny = ncell[1], nz = ncell[2], ncells = nx * ny * nz;
-    const double sx = box.length(0) / nx, sy = box.length(1) / ny, sz = cutoff;
-    const double lox = box.lo[0], loy = box.lo[1];
-    ensure(cell_of_, "cell_of", p.n);
+    const double sx = region.len[0] / nx, sy = region.len[1] / ny, sz = cutoff;
+    const double lox = region.lo[0], loy = region.lo[1];
+    ensure(cell_of_, "cell_of", nbin);
     if (cell_count_.extent(0) < std::size_t(ncells + 1)) cell_count_ = View<int*>("cell_count", ncells + 1);
     Kokkos::deep_copy(cell_count_, 0);
     ensure(cell_start_, "cell_start", ncells + 1);
-    ensure(cell_members_, "cell_members", p.n);
+    ensure(cell_members_, "cell_members", nbin);
     const auto cell_of = cell_of_;
     const auto fill_count = cell_count_;
     const auto start = cell_start_;
     const auto members = cell_members_;
-    Kokkos::parallel_for("repose::bin_count", Kokkos::RangePolicy<Space>(0, p.n), KOKKOS_LAMBDA(int i) {
+    Kokkos::parallel_for("repose::bin_count", Kokkos::RangePolicy<Space>(0, nbin), KOKKOS_LAMBDA(int i) {
       const int cx = kmin(nx - 1, kmax(0, int((x(i, 0) - lox) / sx)));
       const int cy = kmin(ny - 1, kmax(0, int((x(i, 1) - loy) / sy)));
       const int cz = kmin(nz - 1, kmax(0, int((x(i, 2) - zmin) / sz)));
@@ -121,22 +136,36 @@ struct NeighborList {
           sum += fill_count(c);
         });
     Kokkos::deep_copy(fill_count, 0);
-    Kokkos::parallel_for("repose::bin_fill", Kokkos::RangePolicy<Space>(0, p.n), KOKKOS_LAMBDA(int i) {
+    Kokkos::parallel_for("repose::bin_fill", Kokkos::RangePolicy<Space>(0, nbin), KOKKOS_LAMBDA(int i) {
       const int c = cell_of(i);
       members(start(c) + Kokkos::atomic_fetch_add(&fill_count(c), 1)) = i;  // order fixed later by sort_rows
     });
   }
 
-  // Finds the neighbours of every flowing particle; returns the longest row (which may exceed
-  // max_neighbors, in which case the caller grows the list and calls again).
-  int fill(const Particles<Space>& p, const Box& box, double zlo) {
+  // The cells next to cell c along an axis of n cells: wrapped in a periodic region (each cell
+  // once when there are fewer than 3), clipped otherwise. Returns how many.
+  KOKKOS_INLINE_FUNCTION static int adjacent_cells(int c, int n, bool periodic, int* out) {
+    int m = 0;
+    if (periodic) {
+      for (int a = 0; a < kmin(n, 3); ++a) out[m++] = n < 3 ? a : (c + a - 1 + n) % n;
+    } else {
+      for (int a = kmax(0, c - 1); a <= kmin(n - 1, c + 1); ++a) out[m++] = a;
+    }
+    return m;
+  }
+
+  // Finds the neighbours of every owned flowing particle; returns the longest row (which may
+  // exceed max_neighbors, in which case the caller grows the list and calls again).
+  int fill(const Particles<Space>& p, const BinRegion& region, const View<double* [3]>& xb, const Box& box, double zlo) {
     const auto start = cell_start_;
     const auto members = cell_members_;
-    auto x = p.x; auto radius = p.radius; auto flag = p.flag;
+    const auto x = xb;
+    auto radius = p.radius; auto flag = p.flag;
     auto nl = neigh; auto cnt = count;
     const int nx = ncell[0], ny = ncell[1], nz = ncell[2], maxn = max_neighbors;
-    const double sx = box.length(0) / nx, sy = box.length(1) / ny, sz = cutoff, sk = skin;
-    const double lox = box.lo[0], loy = box.lo[1];
+    const double sx = region.len[0] / nx, sy = region.len[1] / ny, sz = cutoff, sk = skin;
+    const double lox = region.lo[0], loy = region.lo[1];
+    const bool periodic = region.periodic;
     const Box b_ = box;
     int longest = 0;
     Kokkos::parallel_reduce("repose::neighbor_fill", Kokkos::RangePolicy<Space>(0, p.n),
@@ -147,12 +176,8 @@ struct NeighborList {
             const int cx = kmin(nx - 1, kmax(0, int((xi.x - lox) / sx)));
             const int cy = kmin(ny - 1, kmax(0, int((xi.y - loy) / sy)));
             const int cz = kmin(nz - 1, kmax(0, int((xi.z - zlo) / sz)));
-            // The neighbouring cells, wrapped once here (no modulo in the loops); with fewer than 3
-            // cells in a periodic direction each cell is visited once.
             int xs[3], ys[3];
-            const int mx = nx < 3 ? nx : 3, my = ny < 3 ? ny : 3;
-            for (int a = 0; a < mx; ++a) xs[a] = nx < 3 ? a : (cx + a - 1 + nx) % nx;
-            for (int a = 0; a < my; ++a) ys[a] = ny < 3 ? a : (cy + a - 1 + ny) % ny;
+            const int mx = adjacent_cells(cx, nx, periodic, xs), my = adjacent_cells(cy, ny, periodic, ys);
             const double ri = radius(i) + sk;
             for (int kz = kmax(0, cz - 1); kz <= kmin(nz - 1, cz + 1); ++kz)
               for (int b = 0; b < my; ++b) {
@@ -162,7 +187,7 @@ struct NeighborList {
                   for (int m = start(cell); m < start(cell + 1); ++m) {
                     const int j = members(m);
                     Vec3 d = xi - load3(x, j);
-                    b_.minimum_image(d);
+                    if (periodic) b_.minimum_image(d);
                     const double rc = ri + radius(j);
                     if (norm2(d) < rc * rc && j != i) {
                       if (c < maxn) nl(i, c) = j;
@@ -215,13 +240,12 @@ struct NeighborList {
     });
   }
 
-  // After the particles were reordered by `perm`: the current rows follow their particles (the
-  // next build carries their springs over by global id; neigh itself is rebuilt then).
-  template <class Perm>
-  void permute_history(const Perm& perm) {
-    permute_rows<Space>(count, perm);
-    permute_rows<Space>(partner, perm);
-    permute_rows<Space>(shear, perm);
+  // The current rows (count, partners, springs) follow their particles when these are reordered
+  // or migrate; the next build carries their springs over by global id (neigh is rebuilt then).
+  template <class Visit>
+  void for_each_history_field(Visit&& visit) {
+    visit(count);
+    if (with_history) { visit(partner); visit(shear); }
   }
 
   // Memory held by the list, its history and the spare set.

@@ -2,6 +2,8 @@
 // Moves the rows of a per-particle View to a new particle order (core/SpatialSort.hpp).
 #include <Kokkos_Core.hpp>
 
+#include "core/Particles.hpp"
+
 namespace repose {
 
 // out(i, ...) = in(perm(i), ...), one functor per View rank (nvcc allows no constexpr-if captures).
@@ -29,15 +31,16 @@ struct GatherRows<V, P, 3> {
   }
 };
 
-// v(i, ...) <- v(perm(i), ...), in place: every holder of v (integrator, kernels) sees the new order.
+// v(i, ...) <- v(perm(i), ...) for the rows perm covers (the owned particles), in place: every
+// holder of v (integrator, kernels) sees the new order. Rows beyond perm (ghosts) are left alone.
 template <class Space, class V>
 void permute_rows(const V& v, const Kokkos::View<int*, typename Space::memory_space>& perm) {
   using P = Kokkos::View<int*, typename Space::memory_space>;
-  if (v.extent(0) != perm.extent(0)) return;  // not allocated (e.g. no history in a frictionless run)
+  const int rows = int(perm.extent(0));
+  if (int(v.extent(0)) < rows) return;  // not allocated (e.g. no history in a frictionless run)
   V out(Kokkos::view_alloc(v.label(), Kokkos::WithoutInitializing), v.layout());
-  Kokkos::parallel_for("repose::permute_rows", Kokkos::RangePolicy<Space>(0, int(perm.extent(0))),
-                       GatherRows<V, P>{out, v, perm});
-  Kokkos::deep_copy(v, out);
+  Kokkos::parallel_for("repose::permute_rows", Kokkos::RangePolicy<Space>(0, rows), GatherRows<V, P>{out, v, perm});
+  Kokkos::deep_copy(first_rows(v, rows), first_rows(out, rows));
 }
 
 }  // namespace repose

@@ -10,7 +10,8 @@
 namespace repose {
 
 const std::vector<std::string> resumable_keys = {"run.steps", "run.thermo_every", "run.checkpoint_every", "run.backend",
-                                                 "output.file", "output.checkpoint", "output.snapshot_every"};
+                                                 "output.file", "output.checkpoint", "output.snapshot_every",
+                                                 "parallel.px", "parallel.py"};
 
 namespace {
 
@@ -67,7 +68,7 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
 
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
   const ConfigDocument doc(text, name, overrides);
-  doc.only_sections({"units", "scene", "contact", "gravity", "run", "output", "analysis", "sweep"});
+  doc.only_sections({"units", "scene", "contact", "gravity", "run", "output", "analysis", "sweep", "parallel"});
   RunConfig c;
   c.source = name;
   c.text = doc.effective_text();
@@ -156,6 +157,13 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
 
   read_analysis(doc.table("analysis"), c.analysis);
   read_sweep(doc.table("sweep"), c.sweep);
+
+  ConfigTable tp = doc.table("parallel");
+  tp.get("px", s.parallel.grid[0], 0, 1e6);
+  tp.get("py", s.parallel.grid[1], 0, 1e6);
+  if ((s.parallel.grid[0] == 0) != (s.parallel.grid[1] == 0))
+    tp.fail(s.parallel.grid[0] == 0 ? "px" : "py", "must be given with its partner (both 0: chosen from the rank count)");
+  tp.reject_unknown();
   return c;
 }
 
@@ -192,6 +200,9 @@ std::string describe(const RunConfig& c) {
     << ", thermo every " << c.thermo_every << ", overlap check every " << s.check_every
     << ", spatial sort every " << s.sort_every << " neighbour builds"
     << "\ncoordination: z counts overlapping pairs per flowing particle; z_flowing without and z_all with base contacts"
+    << "\nparallel: under mpirun the box is split into px x py subdomains in x, y ("
+    << (s.parallel.grid[0] ? std::to_string(s.parallel.grid[0]) + " x " + std::to_string(s.parallel.grid[1]) : std::string("chosen from the rank count"))
+    << "); one process runs the whole box"
     << "\noutput: " << c.output << "; checkpoint " << c.checkpoint
     << (c.checkpoint_every > 0 ? " every " + std::to_string(c.checkpoint_every) + " steps and" : "") << " at the end";
   return o.str();

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "analysis/Analysis.hpp"
@@ -22,6 +23,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/LammpsData.hpp"
 #include "core/NumericalError.hpp"
+#include "parallel/MpiWorld.hpp"
 
 namespace repose {
 
@@ -132,6 +134,16 @@ void check_resumable(const RunConfig& c, const Checkpoint& ck) {
 // The pipeline at step 0 from the scene, or at the checkpoint's step from it.
 Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream& log) {
   EngineSetup setup = c.setup;
+  const auto& grid = setup.parallel.grid;
+  if (grid[0] > 0 && grid[0] * grid[1] != mpi_world().size)
+    throw ConfigError(c.source + ": keys 'parallel.px' x 'parallel.py' = " + std::to_string(grid[0]) + " x " +
+                      std::to_string(grid[1]) + " must equal the number of MPI ranks, " + std::to_string(mpi_world().size));
+  if (mpi_world().size > 1) {
+    setup.parallel.comm = MPI_COMM_WORLD;
+    if (c.analysis.enabled)
+      throw ConfigError(c.source + ": key 'analysis.enabled': the in-situ analysis does not run under MPI yet; "
+                        "set analysis.enabled = false for a run on " + std::to_string(mpi_world().size) + " ranks");
+  }
   if (resume) {
     ck = read_checkpoint(c.checkpoint);
     check_resumable(c, ck);
@@ -166,7 +178,7 @@ void write_attributes(Hdf5File& out, const RunConfig& c, const Engine& engine) {
   out.attribute("/", "config", c.text);
   out.attribute("/", "units", "reduced: d = m = g = 1");
   out.attribute("/", "host_threads", double(Kokkos::DefaultHostExecutionSpace().concurrency()));
-  out.attribute("/", "mpi_ranks", 1.0);  // one process: domain decomposition is not there yet
+  out.attribute("/", "mpi_ranks", double(mpi_world().size));
 }
 
 // OUTPUT.h5 -> OUTPUT.xdmf (OUTPUT.xdmf beside any other name).
@@ -190,24 +202,33 @@ std::string timing_line(const AnalysisStage& analysis, double wall) {
 
 }  // namespace
 
-RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
+// Under MPI every rank steps, reduces and gathers; only rank 0 logs and writes the files.
+RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume) {
+  const bool root = mpi_world().rank == 0;
+  std::ostream null_log(nullptr);
+  std::ostream& log = root ? log_to : null_log;
   log << format(build_info()) << "\n" << describe(c) << "\n";
   Checkpoint ck;
   Pipeline pipe = start_run(c, resume, ck, log);
   Engine& engine = *pipe.engine;
   AnalysisStage& analysis = *pipe.analysis;
-  const int n_particles = engine.state().particles.n;
+  HostParticles initial = engine.host_state();
+  const int n_particles = initial.n;
   log << "engine: " << engine.description() << ", " << n_particles << " particles\n" << analysis.describe() << "\n";
 
   const std::string tmp = c.output + ".tmp." + std::to_string(::getpid());
   RunSummary summary;
   std::string xdmf_text;
   try {
-    Hdf5File out(tmp);
-    write_attributes(out, c, engine);
+    std::optional<Hdf5File> out;
+    if (root) out.emplace(tmp);
     if (!resume) ck.thermo.push_back(thermo_row(engine.thermo()));
-    for (const auto& row : ck.thermo) append_thermo(out, row);
-    ParticleFrames frames(out, ck.box, engine.host_state());
+    std::optional<ParticleFrames> frames;
+    if (root) {
+      write_attributes(*out, c, engine);
+      for (const auto& row : ck.thermo) append_thermo(*out, row);
+      frames.emplace(*out, ck.box, initial);
+    }
     const Thermo t0 = thermo_of_row(ck.thermo.front());
     const auto start = std::chrono::steady_clock::now();
     auto t_line = start;
@@ -225,7 +246,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
         analysis.sample(engine);
         next_sample = analysis.next_sample(done);
       }
-      progress.update(done, done * c.setup.dt, n_flowing);
+      if (root) progress.update(done, done * c.setup.dt, n_flowing);
       if (done != next_line) continue;
       const auto now = std::chrono::steady_clock::now();
       const Thermo t = engine.thermo();
@@ -233,32 +254,40 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log, bool resume) {
       t_line = now;
       line_start = done;
       ck.thermo.push_back(thermo_row(t));
-      append_thermo(out, ck.thermo.back());
-      analysis.write(out);
-      out.flush();
-      progress.clear();
+      if (root) {
+        append_thermo(*out, ck.thermo.back());
+        analysis.write(*out);
+        out->flush();
+        progress.clear();
+      }
       const double elapsed = std::chrono::duration<double>(now - start).count();
       log << log_line(t, t0, rate) << "  ETA " << eta(elapsed * (c.steps - done) / double(done - first)) << "\n" << std::flush;
       summary.last = t;
-      if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps)
-        frames.append(out, engine.host_state(), done, done * c.setup.dt);
+      if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps) {
+        const HostParticles now_p = engine.host_state();
+        if (root) frames->append(*out, now_p, done, done * c.setup.dt);
+      }
       if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps) {
         ck.state = engine.state();
-        write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });
+        if (root) write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });
       }
     }
     summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!analysis.timings().empty()) log << timing_line(analysis, summary.wall_seconds) << "\n";
     summary.particle_steps_per_second = engine.thermo().n_flowing * double(c.steps - first) / std::max(summary.wall_seconds, 1e-9);
     summary.n_particles = n_particles;
-    write_final(out, engine.host_state());
-    const std::string h5name = c.output.substr(c.output.find_last_of('/') + 1);
-    xdmf_text = particle_xdmf(h5name, frames, analysis.xdmf(h5name));
-    out.close();
+    const HostParticles final_p = engine.host_state();
+    if (root) {
+      write_final(*out, final_p);
+      const std::string h5name = c.output.substr(c.output.find_last_of('/') + 1);
+      xdmf_text = particle_xdmf(h5name, *frames, analysis.xdmf(h5name));
+      out->close();
+    }
   } catch (...) {
-    std::rename(tmp.c_str(), (c.output + ".partial").c_str());
+    if (root) std::rename(tmp.c_str(), (c.output + ".partial").c_str());
     throw;
   }
+  if (!root) return summary;
   if (std::rename(tmp.c_str(), c.output.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + c.output);
   write_atomically(xdmf_path(c.output), [&](const std::string& path) {
     std::ofstream x(path);

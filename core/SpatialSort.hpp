@@ -45,14 +45,10 @@ template <class Space>
 void sort_spatially(Particles<Space>& p, ContactStats<Space>& st, NeighborList<Space>& list, const Box& box) {
   Kokkos::Profiling::pushRegion("repose::sort_spatially");
   const auto perm = spatial_order(p, box, list.cutoff > 0 ? list.cutoff : 1.0);
-  permute_rows<Space>(p.x, perm); permute_rows<Space>(p.v, perm); permute_rows<Space>(p.omega, perm);
-  permute_rows<Space>(p.f, perm); permute_rows<Space>(p.torque, perm); permute_rows<Space>(p.x_build, perm);
-  permute_rows<Space>(p.image, perm); permute_rows<Space>(p.radius, perm); permute_rows<Space>(p.mass, perm);
-  permute_rows<Space>(p.gid, perm); permute_rows<Space>(p.flag, perm);
-  permute_rows<Space>(st.elastic, perm); permute_rows<Space>(st.dissipated, perm);
-  permute_rows<Space>(st.contacts, perm); permute_rows<Space>(st.max_overlap, perm);
-  permute_rows<Space>(st.wall_shear, perm);
-  list.permute_history(perm);
+  const auto permute = [&](auto& view) { permute_rows<Space>(view, perm); };
+  p.for_each_field(permute);
+  st.for_each_field(permute);
+  list.for_each_history_field(permute);
   Kokkos::Profiling::popRegion();
 }
 

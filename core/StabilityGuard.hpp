@@ -70,15 +70,19 @@ template <class Space>
       throw NumericalError(m.str());
     }
   }
-  throw NumericalError("step " + std::to_string(step) + ": non-finite displacement but no particle found");
+  throw NumericalError("step " + std::to_string(step) + ": a particle of another MPI rank has a non-finite "
+                       "position, velocity or force (that rank names it)");
 }
 
-// Overlaps above 5% of the smaller diameter warn (once); above 20% the run stops.
+// The largest overlap (relative to the smaller diameter) among a process's contacts, and whose.
+struct WorstOverlap {
+  double ratio = 0;
+  std::int64_t gid = -1;
+};
+
 template <class Space>
-void check_overlaps(const Particles<Space>& p, const ContactStats<Space>& st, long step,
-                    const std::function<void(const std::string&)>& warn, bool& warned) {
+WorstOverlap worst_overlap(const Particles<Space>& p, const ContactStats<Space>& st) {
   const auto mo = st.max_overlap;
-  int worst = 0;
   using Pair = Kokkos::MaxLoc<double, int>;
   typename Pair::value_type result;
   Kokkos::parallel_reduce("repose::overlap_check", Kokkos::RangePolicy<Space>(0, p.n),
@@ -86,14 +90,21 @@ void check_overlaps(const Particles<Space>& p, const ContactStats<Space>& st, lo
         if (mo(i) > r.val) { r.val = mo(i); r.loc = i; }
       },
       Pair(result));
-  worst = result.loc;
-  if (result.val <= 0.05) return;
-  std::int64_t gid = 0;
-  Kokkos::deep_copy(gid, Kokkos::subview(p.gid, worst));
+  WorstOverlap w;
+  if (p.n == 0 || result.val <= 0) return w;
+  w.ratio = result.val;
+  Kokkos::deep_copy(w.gid, Kokkos::subview(p.gid, result.loc));
+  return w;
+}
+
+// Overlaps above 5% of the smaller diameter warn (once); above 20% the run stops.
+inline void judge_overlap(const WorstOverlap& w, long step, const std::function<void(const std::string&)>& warn,
+                          bool& warned) {
+  if (w.ratio <= 0.05) return;
   std::ostringstream m;
-  m << "step " << step << ": particle " << gid << " overlaps a partner by " << 100.0 * result.val
+  m << "step " << step << ": particle " << w.gid << " overlaps a partner by " << 100.0 * w.ratio
     << "% of the smaller diameter";
-  if (result.val > 0.20)
+  if (w.ratio > 0.20)
     throw NumericalError(m.str() + " (limit 20%). Cure: stiffer contacts (k_n) for this load, or a "
                          "smaller dt; check for particles created inside each other.");
   if (!warned) warn("warning: " + m.str() + " (above 5%): k_n may be too soft for the load.");

@@ -42,5 +42,15 @@ if(REPOSE_PVPYTHON)
 endif()
 
 # `repose sweep`: theta_r bracketed and bisected, theta_m found by raising, the tau_c fits plotted.
+# `repose run` under mpirun (Open MPI refuses root without this flag; fine in containers and CI).
+set(repose_mpi_flags ${MPIEXEC_PREFLAGS} --oversubscribe)
+execute_process(COMMAND id -u OUTPUT_VARIABLE repose_uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(repose_uid STREQUAL "0")
+  list(APPEND repose_mpi_flags --allow-run-as-root)
+endif()
+add_test(NAME test_mpi_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mpi_run.sh $<TARGET_FILE:repose>
+         ${MPIEXEC_EXECUTABLE} ${repose_mpi_flags})
+set_tests_properties(test_mpi_run PROPERTIES LABELS "cli;mpi")
+
 add_test(NAME test_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_sweep PROPERTIES LABELS cli)

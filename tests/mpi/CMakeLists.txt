@@ -1,5 +1,6 @@
 # MPI tests run under mpirun with 1, 2 and 4 ranks (oversubscribed on small machines; as root,
 # Open MPI needs --allow-run-as-root). Each rank gets one OpenMP thread.
+# repose_mpi_test(name [ranks...]): default 1, 2 and 4 ranks.
 function(repose_mpi_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE repose_core GTest::gtest MPI::MPI_C)
@@ -8,7 +9,11 @@ function(repose_mpi_test name)
   if(uid STREQUAL "0")
     list(APPEND flags --allow-run-as-root)
   endif()
-  foreach(ranks 1 2 4)
+  set(counts ${ARGN})
+  if(NOT counts)
+    set(counts 1 2 4)
+  endif()
+  foreach(ranks ${counts})
     add_test(NAME ${name}_np${ranks}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${flags} $<TARGET_FILE:${name}>)
     set_tests_properties(${name}_np${ranks} PROPERTIES LABELS mpi PROCESSORS ${ranks}
@@ -17,3 +22,4 @@ function(repose_mpi_test name)
 endfunction()
 
 repose_mpi_test(test_mpi_replicas)
+repose_mpi_test(test_decomposition 1 2 3 4)

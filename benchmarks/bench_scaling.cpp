@@ -1,0 +1,95 @@
+// Strong scaling of the domain decomposition: the chute at N flowing spheres run on however many
+// ranks mpirun gives, timed over the step loop. Prints one line per run: ranks, threads per rank,
+// grid, particle-steps per second (flowing particles x steps / wall time), the fraction of the wall
+// time in halo exchange and migration (largest over ranks), ghosts per rank and the halo bytes
+// sent per step. `--plain` (one rank) runs the engine without a decomposition, for comparison.
+// scripts/bench_scaling.sh runs the table of docs/scaling.md.
+//
+//   mpirun -np R bench_scaling [--n 32000] [--steps 1000] [--warmup 1000] [--plain]
+#include <mpi.h>
+
+#include <Kokkos_Core.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "core/ChuteScene.hpp"
+#include "core/ExecutionSpaces.hpp"
+#include "core/SoftSphereEngine.hpp"
+
+using namespace repose;
+
+namespace {
+
+struct Args {
+  int n = 32000;
+  long steps = 1000, warmup = 1000;
+  bool plain = false;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k == "--plain") { a.plain = true; continue; }
+    if (i + 1 >= argc) { std::fprintf(stderr, "bench_scaling: %s needs a value\n", k.c_str()); std::exit(2); }
+    const std::string v = argv[++i];
+    if (k == "--n") a.n = std::stoi(v);
+    else if (k == "--steps") a.steps = std::stol(v);
+    else if (k == "--warmup") a.warmup = std::stol(v);
+    else { std::fprintf(stderr, "bench_scaling: unknown option %s\n", k.c_str()); std::exit(2); }
+  }
+  return a;
+}
+
+// The paper's aspect (Lx = 2 Ly) and height (N / (Lx Ly) = 40) for N flowing spheres.
+ChuteSpec spec_for(int n) {
+  ChuteSpec s;
+  s.n_flowing = n;
+  s.ly = 10.0 * std::sqrt(n / 8000.0);
+  s.lx = 2.0 * s.ly;
+  s.initial_speed = 1.0;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const Args a = parse(argc, argv);
+  {
+    Kokkos::ScopeGuard kokkos(argc, argv);
+    const Scene scene = build_chute(spec_for(a.n));
+    EngineSetup s;
+    s.box = scene.box;
+    s.walls = scene.walls(s.params);
+    if (!a.plain) s.parallel.comm = MPI_COMM_WORLD;
+    SoftSphereEngine<DefaultSpace, HookeHistory, true> engine(s, scene.particles, {});
+    engine.run(a.warmup);
+    const double comm0 = engine.communication_seconds();
+    MPI_Barrier(MPI_COMM_WORLD);
+    const auto t0 = std::chrono::steady_clock::now();
+    engine.run(a.steps);
+    Kokkos::fence();
+    MPI_Barrier(MPI_COMM_WORLD);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double comm = engine.communication_seconds() - comm0, ghosts = engine.particles().n_ghost;
+    MPI_Allreduce(MPI_IN_PLACE, &comm, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &ghosts, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    const auto& t = engine.thermo();
+    const Decomposition* dd = engine.decomposition();
+    const std::string g = dd ? std::to_string(dd->dims[0]) + "x" + std::to_string(dd->dims[1]) : "plain";
+    if (rank == 0)
+      std::printf("N %7d  ranks %d  threads %2d  grid %-5s  %.3e p-steps/s  comm %5.1f%%  ghosts/rank %8.0f  halo %.2f MB/step"
+                  "  z %.2f\n",
+                  t.n_flowing, size, int(DefaultSpace().concurrency()), g.c_str(), t.n_flowing * double(a.steps) / wall,
+                  100.0 * comm / wall, ghosts / size, ghosts * 9 * 8 / 1e6, t.z_all);
+  }
+  MPI_Finalize();
+  return 0;
+}

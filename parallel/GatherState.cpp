@@ -1,0 +1,58 @@
+#include "parallel/GatherState.hpp"
+
+#include <cstdint>
+#include <vector>
+
+#include "core/ViewIO.hpp"
+
+namespace repose {
+
+namespace {
+template <class T>
+std::vector<T> allgather(const std::vector<T>& local, MPI_Comm comm) {
+  int size = 0;
+  MPI_Comm_size(comm, &size);
+  const long long mine = static_cast<long long>(local.size() * sizeof(T));
+  std::vector<long long> bytes(size);
+  MPI_Allgather(&mine, 1, MPI_LONG_LONG, bytes.data(), 1, MPI_LONG_LONG, comm);
+  std::vector<int> counts(size), offsets(size);
+  long long total = 0;
+  for (int r = 0; r < size; ++r) {
+    counts[r] = int(bytes[r]);
+    offsets[r] = int(total);
+    total += bytes[r];
+  }
+  std::vector<T> all(std::size_t(total) / sizeof(T));
+  MPI_Allgatherv(local.data(), int(mine), MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, comm);
+  return all;
+}
+}  // namespace
+
+HostParticles gather_particles(const HostParticles& local, MPI_Comm comm) {
+  int n = local.n;
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT, MPI_SUM, comm);
+  HostParticles all(n);
+  HostParticles& mine = const_cast<HostParticles&>(local);  // for_each_field visits by reference only
+  std::vector<std::vector<double>> fields;
+  mine.for_each_field([&](auto& view) { fields.push_back(allgather(to_vector(first_rows(view, local.n)), comm)); });
+  std::size_t k = 0;
+  all.for_each_field([&](auto& view) { from_vector(view, fields[k++], "gathered particles"); });
+  return all;
+}
+
+EngineState gather_state(const EngineState& local, MPI_Comm comm) {
+  EngineState all;
+  all.particles = gather_particles(local.particles, comm);
+  all.step = local.step;
+  all.builds = local.builds;
+  all.dissipated = allgather(local.dissipated, comm);
+  all.elastic = allgather(local.elastic, comm);
+  all.contacts = allgather(local.contacts, comm);
+  all.max_overlap = allgather(local.max_overlap, comm);
+  all.wall_shear = allgather(local.wall_shear, comm);
+  all.history_pairs = allgather(local.history_pairs, comm);
+  all.history_shear = allgather(local.history_shear, comm);
+  return all;
+}
+
+}  // namespace repose

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# `repose run` under mpirun: a chute on 2 ranks writes one output file whose final particles are
+# bitwise those of the same run on one process; its checkpoint, written on 2 ranks, continues on
+# one process (and one written on one process continues on 3 ranks) to the same end, bit for bit.
+#   test_mpi_run.sh REPOSE_BINARY MPIEXEC [MPIEXEC_FLAGS...]
+set -euo pipefail
+repose=$1; shift
+mpiexec=("$@")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cat > "$tmp/run.toml" <<TOML
+[scene]
+lx = 12.0
+ly = 6.0
+n_flowing = 1200
+initial_speed = 1.0
+[run]
+steps = 3000
+thermo_every = 500
+[analysis]
+enabled = false
+[output]
+file = "$tmp/one.h5"
+TOML
+export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
+"$repose" run "$tmp/run.toml" > "$tmp/one.log" 2>&1 || { cat "$tmp/one.log"; exit 1; }
+"${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set output.file=\"$tmp/two.h5\" > "$tmp/two.log" 2>&1 || { cat "$tmp/two.log"; exit 1; }
+grep -q "2 MPI ranks" "$tmp/two.log" || { echo "the 2-rank log does not name its decomposition"; cat "$tmp/two.log"; exit 1; }
+# Half the run on 2 ranks, the rest on one process; half on one process, the rest on 3 ranks.
+"${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set run.steps=1500 --set output.file=\"$tmp/a.h5\" > "$tmp/a1.log" 2>&1 || { cat "$tmp/a1.log"; exit 1; }
+"$repose" run "$tmp/run.toml" --resume --set output.file=\"$tmp/a.h5\" > "$tmp/a2.log" 2>&1 || { cat "$tmp/a2.log"; exit 1; }
+"$repose" run "$tmp/run.toml" --set run.steps=1500 --set output.file=\"$tmp/b.h5\" > "$tmp/b1.log" 2>&1 || { cat "$tmp/b1.log"; exit 1; }
+"${mpiexec[@]}" -np 3 "$repose" run "$tmp/run.toml" --resume --set output.file=\"$tmp/b.h5\" > "$tmp/b2.log" 2>&1 || { cat "$tmp/b2.log"; exit 1; }
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, h5py, numpy as np
+tmp = sys.argv[1]
+def final(name):
+    with h5py.File(f"{tmp}/{name}.h5", "r") as f:
+        g = f["particles/final"]
+        order = np.argsort(g["id"][...])
+        ranks = f.attrs["mpi_ranks"]
+        return {k: g[k][...][order] for k in ("position", "velocity", "angular_velocity")}, ranks
+ref, r1 = final("one")
+assert r1 == 1, r1
+for name, ranks in (("two", 2), ("a", 1), ("b", 3)):
+    got, r = final(name)
+    assert r == ranks, (name, r)
+    for k in ref:
+        if not np.array_equal(ref[k].view(np.uint64), got[k].view(np.uint64)):
+            bad = np.argwhere(ref[k] != got[k])[0]
+            sys.exit(f"{name}: {k} differs from the one-process run at row {bad}")
+    print(f"{name} ({ranks} rank(s) at the end): final particles bitwise equal to the one-process run")
+PY
+# A wrong grid is refused with the key named, and the job stops with the configuration exit code.
+set +e
+"${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set parallel.px=3 --set parallel.py=1 > "$tmp/bad.log" 2>&1
+code=$?
+set -e
+[[ $code -eq 2 ]] || { echo "a 3 x 1 grid on 2 ranks was accepted"; exit 1; }
+grep -q "parallel.px" "$tmp/bad.log" || { echo "the refusal does not name the grid"; cat "$tmp/bad.log"; exit 1; }
+echo "a 3 x 1 grid on 2 ranks is refused (exit $code)"
