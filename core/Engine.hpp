@@ -17,7 +17,9 @@ class Engine {
   // record_contacts: the last step also stores every contact's force for the analysis stage.
   virtual void run(long steps, bool record_contacts = false) = 0;
   virtual Thermo thermo() = 0;
+  // Every particle (gathered from all ranks under MPI), and only this rank's.
   virtual HostParticles host_state() const = 0;
+  virtual HostParticles owned_particles() const = 0;
   // The whole state for a checkpoint; restore_engine() continues from it bit for bit.
   virtual EngineState state() const = 0;
   virtual void set_gravity(const Gravity& g) = 0;

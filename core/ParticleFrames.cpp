@@ -12,7 +12,22 @@ namespace {
 const char* const root = "/particles/all";
 }
 
-ParticleFrames::ParticleFrames(Hdf5File& out, const Box& box, const HostParticles& p) : n_(p.n) {
+ParticleRows::ParticleRows(const HostParticles& all) {
+  std::vector<std::int64_t> gids(all.n);
+  for (int i = 0; i < all.n; ++i) gids[i] = all.gid(i);
+  std::sort(gids.begin(), gids.end());
+  for (std::size_t r = 0; r < gids.size(); ++r) row_of_[gids[r]] = r;
+}
+
+void ParticleRows::place(const HostParticles& mine, std::vector<int>& order, std::vector<hsize_t>& rows) const {
+  order.resize(mine.n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return mine.gid(a) < mine.gid(b); });
+  rows.clear();
+  for (int i : order) rows.push_back(row_of_.at(mine.gid(i)));
+}
+
+ParticleFrames::ParticleFrames(Hdf5File& out, const Box& box, const HostParticles& all) : n_(all.n), rows_(all) {
   out.group("/h5md");
   out.attribute("/h5md", "version", std::vector<std::int64_t>{1, 1});
   out.group("/h5md/author");
@@ -25,42 +40,38 @@ ParticleFrames::ParticleFrames(Hdf5File& out, const Box& box, const HostParticle
   out.attribute(std::string(root) + "/box", "boundary", std::vector<std::string>{"periodic", "periodic", "none"});
   // z is not a boundary (a free top): its edge is the box's, 0 unless a scene sets one.
   out.write(std::string(root) + "/box/edges", std::vector<double>{box.length(0), box.length(1), box.length(2)}, {3});
-  const auto order = by_gid(p);
+  std::vector<int> order;
+  std::vector<hsize_t> rows;
+  rows_.place(all, order, rows);
   std::vector<std::int64_t> id, species;
   std::vector<double> radius;
-  for (int i : order) { id.push_back(p.gid(i)); species.push_back(p.flag(i)); radius.push_back(p.radius(i)); }
-  const hsize_t n = hsize_t(p.n);
+  for (int i : order) { id.push_back(all.gid(i)); species.push_back(all.flag(i)); radius.push_back(all.radius(i)); }
+  const hsize_t n = hsize_t(all.n);
   out.write(std::string(root) + "/id", id, {n});
   out.write(std::string(root) + "/species", species, {n});  // 0 flowing, 1 frozen (base)
   out.write(std::string(root) + "/radius", radius, {n});
 }
 
-std::vector<int> ParticleFrames::by_gid(const HostParticles& p) const {
-  std::vector<int> order(p.n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return p.gid(a) < p.gid(b); });
-  return order;
-}
-
-void ParticleFrames::append(Hdf5File& out, const HostParticles& p, long step, double time) {
-  const auto order = by_gid(p);
-  const hsize_t n = hsize_t(p.n);
+void ParticleFrames::append(Hdf5File& out, const HostParticles& mine, long step, double time) {
+  std::vector<int> order;
+  std::vector<hsize_t> rows;
+  rows_.place(mine, order, rows);
   std::vector<double> x, v;
   std::vector<std::int64_t> image;
   for (int i : order)
     for (int d = 0; d < 3; ++d) {
-      x.push_back(p.x(i, d));
-      v.push_back(p.v(i, d));
-      image.push_back(d < 2 ? p.image(i, d) : 0);
+      x.push_back(mine.x(i, d));
+      v.push_back(mine.v(i, d));
+      image.push_back(d < 2 ? mine.image(i, d) : 0);
     }
   const std::string base(root);
   for (const char* element : {"position", "velocity", "image"}) {
     out.append_frame(base + "/" + element + "/step", std::vector<std::int64_t>{step}, {});
     out.append_frame(base + "/" + element + "/time", std::vector<double>{time}, {});
   }
-  out.append_frame(base + "/position/value", x, {n, 3});
-  out.append_frame(base + "/velocity/value", v, {n, 3});
-  out.append_frame(base + "/image/value", image, {n, 3});
+  out.append_frame_rows(base + "/position/value", x, rows, rows_.total(), 3);
+  out.append_frame_rows(base + "/velocity/value", v, rows, rows_.total(), 3);
+  out.append_frame_rows(base + "/image/value", image, rows, rows_.total(), 3);
   steps_.push_back(step);
   times_.push_back(time);
 }

@@ -4,6 +4,7 @@
 // H5MD readers find positions and velocities, plus an XDMF description of every frame so that
 // ParaView opens them (core/Xdmf.hpp). Particles are written in global-id order at every frame.
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/Box.hpp"
@@ -12,18 +13,33 @@
 
 namespace repose {
 
+// Where each particle goes in the per-particle datasets: its rank in global-id order. Built from
+// all particles; then each MPI rank writes its own particles at their rows (Hdf5File::*_rows).
+class ParticleRows {
+ public:
+  explicit ParticleRows(const HostParticles& all);
+  // `mine`'s particles in row order (indices into mine), and their rows.
+  void place(const HostParticles& mine, std::vector<int>& order, std::vector<hsize_t>& rows) const;
+  hsize_t total() const { return row_of_.size(); }
+
+ private:
+  std::unordered_map<std::int64_t, hsize_t> row_of_;
+};
+
 class ParticleFrames {
  public:
-  // Writes the time-independent parts (/h5md, box, id, species, radius).
-  ParticleFrames(Hdf5File& out, const Box& box, const HostParticles& p);
-  void append(Hdf5File& out, const HostParticles& p, long step, double time);
+  // Writes the time-independent parts (/h5md, box, id, species, radius) of all particles.
+  ParticleFrames(Hdf5File& out, const Box& box, const HostParticles& all);
+  // One frame: this rank's particles (all of them on one process).
+  void append(Hdf5File& out, const HostParticles& mine, long step, double time);
   const std::vector<long>& steps() const { return steps_; }
   const std::vector<double>& times() const { return times_; }
   int particles() const { return n_; }
+  const ParticleRows& rows() const { return rows_; }
 
  private:
-  std::vector<int> by_gid(const HostParticles& p) const;
   int n_;
+  ParticleRows rows_;
   std::vector<long> steps_;
   std::vector<double> times_;
 };

@@ -9,7 +9,6 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <sstream>
 
 #include "analysis/Analysis.hpp"
@@ -53,20 +52,31 @@ void append_thermo(Hdf5File& out, const std::vector<double>& row) {
   for (std::size_t k = 0; k < std::size(thermo_fields); ++k) out.append(std::string("/thermo/") + thermo_fields[k], row[k]);
 }
 
-void write_final(Hdf5File& out, const HostParticles& p) {
-  const hsize_t n = hsize_t(p.n);
-  std::vector<double> x(3 * n), v(3 * n), w(3 * n), r(n);
-  std::vector<std::int64_t> id(n), flag(n);
-  for (int i = 0; i < p.n; ++i) {
-    for (int d = 0; d < 3; ++d) { x[3 * i + d] = p.x(i, d); v[3 * i + d] = p.v(i, d); w[3 * i + d] = p.omega(i, d); }
-    r[i] = p.radius(i); id[i] = p.gid(i); flag[i] = p.flag(i);
+// This rank's particles at their rows (global-id order) of /particles/final.
+void write_final(Hdf5File& out, const HostParticles& p, const ParticleRows& place) {
+  std::vector<int> order;
+  std::vector<hsize_t> rows;
+  place.place(p, order, rows);
+  std::vector<double> x, v, w, r;
+  std::vector<std::int64_t> id, flag;
+  for (int i : order) {
+    for (int d = 0; d < 3; ++d) { x.push_back(p.x(i, d)); v.push_back(p.v(i, d)); w.push_back(p.omega(i, d)); }
+    r.push_back(p.radius(i)); id.push_back(p.gid(i)); flag.push_back(p.flag(i));
   }
-  out.write("/particles/final/position", x, {n, 3});
-  out.write("/particles/final/velocity", v, {n, 3});
-  out.write("/particles/final/angular_velocity", w, {n, 3});
-  out.write("/particles/final/radius", r, {n});
-  out.write("/particles/final/id", id, {n});
-  out.write("/particles/final/frozen", flag, {n});
+  const hsize_t n = place.total();
+  out.write_rows("/particles/final/position", x, rows, n, 3);
+  out.write_rows("/particles/final/velocity", v, rows, n, 3);
+  out.write_rows("/particles/final/angular_velocity", w, rows, n, 3);
+  out.write_rows("/particles/final/radius", r, rows, n, 0);
+  out.write_rows("/particles/final/id", id, rows, n, 0);
+  out.write_rows("/particles/final/frozen", flag, rows, n, 0);
+}
+
+// One output file for every rank: the same temporary name everywhere (rank 0's pid).
+std::string temporary_name(const std::string& output) {
+  long pid = ::getpid();
+  if (mpi_world().size > 1) MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  return output + ".tmp." + std::to_string(pid);
 }
 
 std::string eta(double seconds) {
@@ -202,9 +212,11 @@ std::string timing_line(const AnalysisStage& analysis, double wall) {
 
 }  // namespace
 
-// Under MPI every rank steps, reduces and gathers; only rank 0 logs and writes the files.
+// Under MPI every rank steps and reduces, and all ranks write the one output file together
+// (parallel HDF5: each its own particles' rows); rank 0 logs, and writes the checkpoint from the
+// gathered state.
 RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume) {
-  const bool root = mpi_world().rank == 0;
+  const bool root = mpi_world().rank == 0, parallel = mpi_world().size > 1;
   std::ostream null_log(nullptr);
   std::ostream& log = root ? log_to : null_log;
   log << format(build_info()) << "\n" << describe(c) << "\n";
@@ -212,23 +224,20 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
   Pipeline pipe = start_run(c, resume, ck, log);
   Engine& engine = *pipe.engine;
   AnalysisStage& analysis = *pipe.analysis;
-  HostParticles initial = engine.host_state();
+  const HostParticles initial = engine.host_state();
   const int n_particles = initial.n;
   log << "engine: " << engine.description() << ", " << n_particles << " particles\n" << analysis.describe() << "\n";
 
-  const std::string tmp = c.output + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_name(c.output);
   RunSummary summary;
   std::string xdmf_text;
   try {
-    std::optional<Hdf5File> out;
-    if (root) out.emplace(tmp);
+    std::unique_ptr<Hdf5File> file = parallel ? std::make_unique<Hdf5File>(tmp, MPI_COMM_WORLD) : std::make_unique<Hdf5File>(tmp);
+    Hdf5File& out = *file;
+    write_attributes(out, c, engine);
     if (!resume) ck.thermo.push_back(thermo_row(engine.thermo()));
-    std::optional<ParticleFrames> frames;
-    if (root) {
-      write_attributes(*out, c, engine);
-      for (const auto& row : ck.thermo) append_thermo(*out, row);
-      frames.emplace(*out, ck.box, initial);
-    }
+    for (const auto& row : ck.thermo) append_thermo(out, row);
+    ParticleFrames frames(out, ck.box, initial);
     const Thermo t0 = thermo_of_row(ck.thermo.front());
     const auto start = std::chrono::steady_clock::now();
     auto t_line = start;
@@ -254,19 +263,15 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
       t_line = now;
       line_start = done;
       ck.thermo.push_back(thermo_row(t));
-      if (root) {
-        append_thermo(*out, ck.thermo.back());
-        analysis.write(*out);
-        out->flush();
-        progress.clear();
-      }
+      append_thermo(out, ck.thermo.back());
+      analysis.write(out);
+      out.flush();
+      if (root) progress.clear();
       const double elapsed = std::chrono::duration<double>(now - start).count();
       log << log_line(t, t0, rate) << "  ETA " << eta(elapsed * (c.steps - done) / double(done - first)) << "\n" << std::flush;
       summary.last = t;
-      if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps) {
-        const HostParticles now_p = engine.host_state();
-        if (root) frames->append(*out, now_p, done, done * c.setup.dt);
-      }
+      if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps)
+        frames.append(out, engine.owned_particles(), done, done * c.setup.dt);
       if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps) {
         ck.state = engine.state();
         if (root) write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });
@@ -276,17 +281,15 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
     if (!analysis.timings().empty()) log << timing_line(analysis, summary.wall_seconds) << "\n";
     summary.particle_steps_per_second = engine.thermo().n_flowing * double(c.steps - first) / std::max(summary.wall_seconds, 1e-9);
     summary.n_particles = n_particles;
-    const HostParticles final_p = engine.host_state();
-    if (root) {
-      write_final(*out, final_p);
-      const std::string h5name = c.output.substr(c.output.find_last_of('/') + 1);
-      xdmf_text = particle_xdmf(h5name, *frames, analysis.xdmf(h5name));
-      out->close();
-    }
+    write_final(out, engine.owned_particles(), frames.rows());
+    const std::string h5name = c.output.substr(c.output.find_last_of('/') + 1);
+    xdmf_text = particle_xdmf(h5name, frames, analysis.xdmf(h5name));
+    out.close();
   } catch (...) {
     if (root) std::rename(tmp.c_str(), (c.output + ".partial").c_str());
     throw;
   }
+  if (parallel) MPI_Barrier(MPI_COMM_WORLD);  // every rank has closed the file
   if (!root) return summary;
   if (std::rename(tmp.c_str(), c.output.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + c.output);
   write_atomically(xdmf_path(c.output), [&](const std::string& path) {

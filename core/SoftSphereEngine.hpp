@@ -65,7 +65,7 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
 
   EngineState state() const override {
     EngineState s;
-    s.particles = local_particles();
+    s.particles = owned_particles();
     s.step = step_;
     s.builds = list_.builds;
     s.dissipated = to_vector(stats_.dissipated);
@@ -115,7 +115,12 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
     return finish_thermo(t, step_, setup_.dt);
   }
   HostParticles host_state() const override {
-    return domain_ ? gather_particles(local_particles(), domain_->decomposition().comm) : local_particles();
+    return domain_ ? gather_particles(owned_particles(), domain_->decomposition().comm) : owned_particles();
+  }
+  HostParticles owned_particles() const override {
+    HostParticles h(p_.n);
+    deep_copy_particles(h, p_);
+    return h;
   }
   void set_gravity(const Gravity& g) override { setup_.gravity = g; }
   const EngineSetup& setup() const override { return setup_; }
@@ -160,12 +165,6 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
       const auto dd = Decomposition::create(setup_.parallel.comm, setup_.box, setup_.parallel.grid);
       domain_.emplace(dd, NeighborList<Space>::max_radius(p_), setup_.skin);
     }
-  }
-
-  HostParticles local_particles() const {
-    HostParticles h(p_.n);
-    deep_copy_particles(h, p_);
-    return h;
   }
 
   void restore_history(const EngineState& state) {

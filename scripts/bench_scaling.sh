@@ -10,8 +10,8 @@ flags=(--oversubscribe)
 [[ $(id -u) == 0 ]] && flags+=(--allow-run-as-root)
 export OMP_PROC_BIND=false
 for n in 32000 160000; do
-  OMP_NUM_THREADS=1 mpirun "${flags[@]}" -np 1 "$bench" --n $n --steps "$steps" --plain
-  OMP_NUM_THREADS=1 mpirun "${flags[@]}" -np 1 "$bench" --n $n --steps "$steps"
-  OMP_NUM_THREADS=2 mpirun "${flags[@]}" -np 1 "$bench" --n $n --steps "$steps" --plain
-  OMP_NUM_THREADS=1 mpirun "${flags[@]}" -np 2 "$bench" --n $n --steps "$steps"
+  OMP_NUM_THREADS=1 mpirun "${flags[@]}" -np 1 "$bench" --n $n --steps "$steps" --warmup "$steps" --plain
+  OMP_NUM_THREADS=1 mpirun "${flags[@]}" -np 1 "$bench" --n $n --steps "$steps" --warmup "$steps"
+  OMP_NUM_THREADS=2 mpirun "${flags[@]}" -np 1 "$bench" --n $n --steps "$steps" --warmup "$steps" --plain
+  OMP_NUM_THREADS=1 mpirun "${flags[@]}" -np 2 "$bench" --n $n --steps "$steps" --warmup "$steps"
 done

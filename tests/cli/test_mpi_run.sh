@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# `repose run` under mpirun: a chute on 2 ranks writes one output file whose final particles are
-# bitwise those of the same run on one process; its checkpoint, written on 2 ranks, continues on
+# `repose run` under mpirun: a chute on 2 ranks writes one output file (parallel HDF5, each rank
+# its own particles) whose particle frames and final particles are bitwise those of the same run
+# on one process; its checkpoint, written on 2 ranks, continues on
 # one process (and one written on one process continues on 3 ranks) to the same end, bit for bit.
 #   test_mpi_run.sh REPOSE_BINARY MPIEXEC [MPIEXEC_FLAGS...]
 set -euo pipefail
@@ -17,13 +18,13 @@ initial_speed = 1.0
 [run]
 steps = 3000
 thermo_every = 500
+[output]
+snapshot_every = 1000
 [analysis]
 enabled = false
-[output]
-file = "$tmp/one.h5"
 TOML
 export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
-"$repose" run "$tmp/run.toml" > "$tmp/one.log" 2>&1 || { cat "$tmp/one.log"; exit 1; }
+"$repose" run "$tmp/run.toml" --set output.file=\"$tmp/one.h5\" > "$tmp/one.log" 2>&1 || { cat "$tmp/one.log"; exit 1; }
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set output.file=\"$tmp/two.h5\" > "$tmp/two.log" 2>&1 || { cat "$tmp/two.log"; exit 1; }
 grep -q "2 MPI ranks" "$tmp/two.log" || { echo "the 2-rank log does not name its decomposition"; cat "$tmp/two.log"; exit 1; }
 # Half the run on 2 ranks, the rest on one process; half on one process, the rest on 3 ranks.
@@ -40,7 +41,14 @@ def final(name):
         order = np.argsort(g["id"][...])
         ranks = f.attrs["mpi_ranks"]
         return {k: g[k][...][order] for k in ("position", "velocity", "angular_velocity")}, ranks
+def frames(name):
+    with h5py.File(f"{tmp}/{name}.h5", "r") as f:
+        return f["particles/all/position/value"][...], f["particles/all/id"][...]
 ref, r1 = final("one")
+(x1, id1), (x2, id2) = frames("one"), frames("two")
+assert x1.shape == x2.shape == (3, len(id1), 3), (x1.shape, x2.shape)
+assert np.array_equal(id1, id2) and np.array_equal(x1.view(np.uint64), x2.view(np.uint64)), "frames differ"
+print(f"two: {x2.shape[0]} particle frames bitwise equal to the one-process run")
 assert r1 == 1, r1
 for name, ranks in (("two", 2), ("a", 1), ("b", 3)):
     got, r = final(name)
