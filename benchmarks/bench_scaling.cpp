@@ -3,9 +3,12 @@
 // grid, particle-steps per second (flowing particles x steps / wall time), the fraction of the wall
 // time in halo exchange and migration (largest over ranks), ghosts per rank and the halo bytes
 // sent per step. `--plain` (one rank) runs the engine without a decomposition, for comparison.
-// scripts/bench_scaling.sh runs the table of docs/scaling.md.
+// The measured state is a dense flowing pile: `--settle S --state FILE` makes it once (the fill
+// falls for S steps under 20 g at 24 degrees, so that it collapses quickly, and is saved as a
+// checkpoint); later runs with `--state FILE` start from it. Then `--warmup` steps at g = 1 and the
+// timed `--steps`. scripts/bench_scaling.sh runs the table of docs/scaling.md.
 //
-//   mpirun -np R bench_scaling [--n 32000] [--steps 1000] [--warmup 1000] [--plain]
+//   mpirun -np R bench_scaling [--n 32000] [--steps 1000] [--warmup 1000] [--plain] [--settle S] [--state FILE]
 #include <mpi.h>
 
 #include <Kokkos_Core.hpp>
@@ -13,8 +16,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
+#include "core/Checkpoint.hpp"
 #include "core/ChuteScene.hpp"
 #include "core/ExecutionSpaces.hpp"
 #include "core/SoftSphereEngine.hpp"
@@ -26,7 +31,9 @@ namespace {
 struct Args {
   int n = 32000;
   long steps = 1000, warmup = 1000;
+  long settle = 0;
   bool plain = false;
+  std::string state;
 };
 
 Args parse(int argc, char** argv) {
@@ -39,6 +46,8 @@ Args parse(int argc, char** argv) {
     if (k == "--n") a.n = std::stoi(v);
     else if (k == "--steps") a.steps = std::stol(v);
     else if (k == "--warmup") a.warmup = std::stol(v);
+    else if (k == "--settle") a.settle = std::stol(v);
+    else if (k == "--state") a.state = v;
     else { std::fprintf(stderr, "bench_scaling: unknown option %s\n", k.c_str()); std::exit(2); }
   }
   return a;
@@ -69,7 +78,22 @@ int main(int argc, char** argv) {
     s.box = scene.box;
     s.walls = scene.walls(s.params);
     if (!a.plain) s.parallel.comm = MPI_COMM_WORLD;
-    SoftSphereEngine<DefaultSpace, HookeHistory, true> engine(s, scene.particles, {});
+    using Chute = SoftSphereEngine<DefaultSpace, HookeHistory, true>;
+    if (a.settle > 0) {
+      EngineSetup heavy = s;
+      heavy.gravity.g = 20.0;
+      Chute settling(heavy, scene.particles, {});
+      settling.run(a.settle);
+      Checkpoint c;
+      c.state = settling.state();
+      c.box = scene.box;
+      if (rank == 0) write_checkpoint(a.state, c);
+      MPI_Barrier(MPI_COMM_WORLD);
+    }
+    std::unique_ptr<Chute> start;
+    if (a.state.empty()) start = std::make_unique<Chute>(s, scene.particles, nullptr);
+    else start = std::make_unique<Chute>(s, read_checkpoint(a.state).state, nullptr);
+    Chute& engine = *start;
     engine.run(a.warmup);
     const double comm0 = engine.communication_seconds();
     MPI_Barrier(MPI_COMM_WORLD);
