@@ -148,12 +148,7 @@ Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream
   if (grid[0] > 0 && grid[0] * grid[1] != mpi_world().size)
     throw ConfigError(c.source + ": keys 'parallel.px' x 'parallel.py' = " + std::to_string(grid[0]) + " x " +
                       std::to_string(grid[1]) + " must equal the number of MPI ranks, " + std::to_string(mpi_world().size));
-  if (mpi_world().size > 1) {
-    setup.parallel.comm = MPI_COMM_WORLD;
-    if (c.analysis.enabled)
-      throw ConfigError(c.source + ": key 'analysis.enabled': the in-situ analysis does not run under MPI yet; "
-                        "set analysis.enabled = false for a run on " + std::to_string(mpi_world().size) + " ranks");
-  }
+  if (mpi_world().size > 1) setup.parallel.comm = MPI_COMM_WORLD;
   if (resume) {
     ck = read_checkpoint(c.checkpoint);
     check_resumable(c, ck);

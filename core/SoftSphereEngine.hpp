@@ -21,6 +21,7 @@
 #include "core/StabilityGuard.hpp"
 #include "core/VelocityVerlet.hpp"
 #include "parallel/Domain.hpp"
+#include "parallel/GatherSample.hpp"
 #include "parallel/GatherState.hpp"
 
 namespace repose {
@@ -134,8 +135,10 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
     return s.str();
   }
 
+  // Under MPI: the whole scene gathered on every rank (parallel/GatherSample.hpp).
   SampleView<Space> sample_view() override {
-    return {p_, list_, stats_, setup_.box, setup_.gravity, step_, step_ * setup_.dt};
+    const SampleView<Space> local{p_, list_, stats_, setup_.box, setup_.gravity, step_, step_ * setup_.dt};
+    return domain_ ? gather_sample(local, domain_->decomposition().comm) : local;
   }
 
   // Seconds spent in halo exchange and migration (0 without a domain decomposition).

@@ -7,27 +7,6 @@
 
 namespace repose {
 
-namespace {
-template <class T>
-std::vector<T> allgather(const std::vector<T>& local, MPI_Comm comm) {
-  int size = 0;
-  MPI_Comm_size(comm, &size);
-  const long long mine = static_cast<long long>(local.size() * sizeof(T));
-  std::vector<long long> bytes(size);
-  MPI_Allgather(&mine, 1, MPI_LONG_LONG, bytes.data(), 1, MPI_LONG_LONG, comm);
-  std::vector<int> counts(size), offsets(size);
-  long long total = 0;
-  for (int r = 0; r < size; ++r) {
-    counts[r] = int(bytes[r]);
-    offsets[r] = int(total);
-    total += bytes[r];
-  }
-  std::vector<T> all(std::size_t(total) / sizeof(T));
-  MPI_Allgatherv(local.data(), int(mine), MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, comm);
-  return all;
-}
-}  // namespace
-
 HostParticles gather_particles(const HostParticles& local, MPI_Comm comm) {
   int n = local.n;
   MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT, MPI_SUM, comm);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `repose run` under mpirun: a chute on 2 ranks writes one output file (parallel HDF5, each rank
 # its own particles) whose particle frames and final particles are bitwise those of the same run
-# on one process; its checkpoint, written on 2 ranks, continues on
+# on one process, and whose in-situ analysis results (every /analysis dataset) agree with it to
+# reduction rounding (relative 1e-9); its checkpoint, written on 2 ranks, continues on
 # one process (and one written on one process continues on 3 ranks) to the same end, bit for bit.
 #   test_mpi_run.sh REPOSE_BINARY MPIEXEC [MPIEXEC_FLAGS...]
 set -euo pipefail
@@ -21,7 +22,11 @@ thermo_every = 500
 [output]
 snapshot_every = 1000
 [analysis]
-enabled = false
+correlate_every = 50
+force_every = 50
+pf_every = 500
+profile_every = 500
+network_every = 1500
 TOML
 export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
 "$repose" run "$tmp/run.toml" --set output.file=\"$tmp/one.h5\" > "$tmp/one.log" 2>&1 || { cat "$tmp/one.log"; exit 1; }
@@ -58,6 +63,16 @@ for name, ranks in (("two", 2), ("a", 1), ("b", 3)):
             bad = np.argwhere(ref[k] != got[k])[0]
             sys.exit(f"{name}: {k} differs from the one-process run at row {bad}")
     print(f"{name} ({ranks} rank(s) at the end): final particles bitwise equal to the one-process run")
+    with h5py.File(f"{tmp}/one.h5", "r") as a, h5py.File(f"{tmp}/{name}.h5", "r") as b:
+        names = []
+        a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and n.startswith("analysis/") else None)
+        assert len(names) > 20, names
+        for n in names:
+            assert n in b, (name, n, "missing")
+            x, y = a[n][()], b[n][()]
+            assert x.shape == y.shape, (name, n, x.shape, y.shape)
+            assert np.allclose(x, y, rtol=1e-9, atol=1e-12 * max(1.0, float(np.abs(x).max(initial=0.0)))), (name, n, np.abs(x - y).max())
+    print(f"{name}: {len(names)} /analysis datasets agree with the one-process run")
 PY
 # A wrong grid is refused with the key named, and the job stops with the configuration exit code.
 set +e

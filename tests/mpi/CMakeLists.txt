@@ -2,7 +2,7 @@
 # Open MPI needs --allow-run-as-root). Each rank gets one OpenMP thread.
 # repose_mpi_test(name [ranks...]): default 1, 2 and 4 ranks.
 function(repose_mpi_test name)
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${name}.cpp mpi_main.cpp)
   target_link_libraries(${name} PRIVATE repose_core GTest::gtest MPI::MPI_C)
   set(flags ${MPIEXEC_PREFLAGS} --oversubscribe)
   execute_process(COMMAND id -u OUTPUT_VARIABLE uid OUTPUT_STRIP_TRAILING_WHITESPACE)

@@ -171,23 +171,11 @@ TEST(Decomposition, ACheckpointContinuesOnAnotherRankCount) {
   if (world_rank() == 0) std::remove(path.c_str());
 }
 
-}  // namespace repose::test
+// The scene's Views go before Kokkos is finalised.
+class ReleaseScene : public ::testing::Environment {
+ public:
+  void TearDown() override { the_scene.reset(); }
+};
+[[maybe_unused]] const auto* const release_scene = ::testing::AddGlobalTestEnvironment(new ReleaseScene);
 
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank != 0) delete ::testing::UnitTest::GetInstance()->listeners().Release(
-                     ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
-  int result = 0;
-  {
-    Kokkos::ScopeGuard kokkos(argc, argv);
-    result = RUN_ALL_TESTS();
-    repose::test::the_scene.reset();
-  }
-  int worst = 0;
-  MPI_Allreduce(&result, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
-}
+}  // namespace repose::test

@@ -48,21 +48,3 @@ TEST(MpiReplicas, EveryRankComputesTheSameBits) {
 }
 
 }  // namespace repose::test
-
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank != 0) delete ::testing::UnitTest::GetInstance()->listeners().Release(
-                     ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
-  int result = 0;
-  {
-    Kokkos::ScopeGuard kokkos(argc, argv);
-    result = RUN_ALL_TESTS();
-  }
-  int worst = 0;
-  MPI_Allreduce(&result, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
-}
