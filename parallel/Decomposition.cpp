@@ -54,7 +54,7 @@ void Decomposition::check_range(double range) const {
       std::ostringstream m;
       m << "domain decomposition " << dims[0] << " x " << dims[1] << ": subdomains are " << width << " wide in "
         << "xy"[a] << ", below the interaction range plus skin " << range << ". Cure: fewer ranks along "
-        << "xy"[a] << " (parallel.grid), a wider box, or a smaller skin.";
+        << "xy"[a] << " (parallel.px, parallel.py), a wider box, or a smaller run.skin.";
       throw std::invalid_argument(m.str());
     }
   }

@@ -8,7 +8,7 @@ build=${1:-build/openmp}
 steps=${2:-500}
 dir=${3:-/tmp/repose-scaling}
 bench="$build/benchmarks/bench_scaling"
-flags=(--oversubscribe)
+flags=(--oversubscribe --bind-to none)
 [[ $(id -u) == 0 ]] && flags+=(--allow-run-as-root)
 export OMP_PROC_BIND=false
 mkdir -p "$dir"

@@ -82,3 +82,11 @@ set -e
 [[ $code -eq 2 ]] || { echo "a 3 x 1 grid on 2 ranks was accepted"; exit 1; }
 grep -q "parallel.px" "$tmp/bad.log" || { echo "the refusal does not name the grid"; cat "$tmp/bad.log"; exit 1; }
 echo "a 3 x 1 grid on 2 ranks is refused (exit $code)"
+# Subdomains thinner than the interaction range plus skin (6 / 4 = 1.5 < 2 x 0.5 + 1.0) are refused.
+set +e
+"${mpiexec[@]}" -np 4 "$repose" run "$tmp/run.toml" --set parallel.px=1 --set parallel.py=4 --set run.skin=1.0 > "$tmp/thin.log" 2>&1
+code=$?
+set -e
+[[ $code -ne 0 ]] || { echo "subdomains 1.5 wide with a range of 2 were accepted"; exit 1; }
+grep -q "below the interaction range plus skin" "$tmp/thin.log" || { echo "the refusal does not say why"; cat "$tmp/thin.log"; exit 1; }
+echo "subdomains thinner than the interaction range are refused (exit $code)"
