@@ -29,6 +29,10 @@ if(Kokkos_ENABLE_SERIAL AND Kokkos_ENABLE_OPENMP)
   set_tests_properties(test_analysis_backends_agree PROPERTIES LABELS analysis)
 endif()
 
+# The flow rule's Pouliquen fit recovers a known law from synthetic sweep outputs.
+add_test(NAME test_flow_rule COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_flow_rule.sh ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(test_flow_rule PROPERTIES LABELS analysis)
+
 # Runs killed with SIGKILL and resumed from their checkpoints end bit for bit like uninterrupted ones.
 add_test(NAME test_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_restart PROPERTIES LABELS cli)

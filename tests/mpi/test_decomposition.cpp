@@ -171,6 +171,36 @@ TEST(Decomposition, ACheckpointContinuesOnAnotherRankCount) {
   if (world_rank() == 0) std::remove(path.c_str());
 }
 
+// Another instantiation: frictionless Hertz (no history rows to migrate) on a polydisperse chute
+// (radii 0.35 to 0.65: the interaction range follows the largest sphere of the whole scene).
+TEST(Decomposition, FrictionlessPolydisperseHertzIsBitwiseTheOneProcessTrajectory) {
+  ChuteSpec spec;
+  spec.lx = 12; spec.ly = 8; spec.n_flowing = 1500; spec.seed = 3;
+  spec.radius_min = 0.35; spec.radius_max = 0.65; spec.initial_speed = 1.0;
+  const Scene poly = build_chute(spec);
+  auto setup_for = [&](MPI_Comm comm) {
+    EngineSetup s = setup(comm);
+    s.box = poly.box;
+    s.normal_model = "hertz";
+    s.friction = false;
+    s.walls = poly.walls(s.params);
+    return s;
+  };
+  auto e = make_engine<DefaultSpace>(setup_for(MPI_COMM_WORLD), poly.particles);
+  e->run(4000);
+  const Bits got = bits_of(e->state());
+  std::string diff;
+  if (world_rank() == 0) {
+    auto one = make_engine<DefaultSpace>(setup_for(MPI_COMM_NULL), poly.particles);
+    one->run(4000);
+    diff = difference(bits_of(one->state()), got);
+    EXPECT_TRUE(got.spring.empty());
+  }
+  int bad = !diff.empty();
+  MPI_Bcast(&bad, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  EXPECT_FALSE(bad) << world_size() << " ranks, frictionless Hertz, polydisperse: " << diff;
+}
+
 // The scene's Views go before Kokkos is finalised.
 class ReleaseScene : public ::testing::Environment {
  public:
