@@ -149,6 +149,7 @@ struct ContactKernel {
     g.meff = p.flag(a) == Frozen ? mb : p.flag(b) == Frozen ? ma : ma * mb / (ma + mb);
     g.vr = load3(p.v, a) - load3(p.v, b);
     if constexpr (Law::needs_rotation) g.wr = g.rinv * (ra * load3(p.omega, a) + rb * load3(p.omega, b));
+    if constexpr (Law::has_rolling) g.wrel = load3(p.omega, a) - load3(p.omega, b);
     Vec3 s;
     if constexpr (Law::has_history) s = load_spring(list.shear, i, k);
     const ContactForce c = Law::evaluate(params, dt, g, s, advance);
@@ -160,6 +161,7 @@ struct ContactKernel {
     else         { acc.f -= c.f; acc.ft -= c.ft; acc.fd_n -= c.fd_n; acc.fd_t -= c.fd_t; }
     acc.torque -= ri * tor;
     acc.td_t -= ri * tor_d;
+    if constexpr (Law::has_rolling) acc.torque += i_first ? c.torque_roll : -c.torque_roll;
     const bool partner_frozen = p.flag(j) == Frozen;
     if (i_first || partner_frozen) acc.add_owned(c);   // each pair's energies counted once
     if (record) record_pair(i, k, i_first ? c.f : -c.f, c.fn, i_first || partner_frozen);
@@ -192,6 +194,7 @@ struct ContactKernel {
     g.meff = p.mass(i);
     g.vr = load3(p.v, i);
     if constexpr (Law::needs_rotation) g.wr = (ri * g.rinv) * load3(p.omega, i);
+    if constexpr (Law::has_rolling) g.wrel = load3(p.omega, i);
     Vec3 s;
     if constexpr (Law::has_history) s = load_spring(stats.wall_shear, i, w);
     const ContactForce c = Law::evaluate(pw.params, dt, g, s, advance);
@@ -202,6 +205,7 @@ struct ContactKernel {
     acc.fd_t += c.fd_t;
     acc.torque -= ri * (g.rinv * cross(g.del, c.ft));
     acc.td_t -= ri * (g.rinv * cross(g.del, c.fd_t));
+    if constexpr (Law::has_rolling) acc.torque += c.torque_roll;
     acc.add_owned(c);
     ++acc.contacts[1];
     if (c.sliding) ++acc.contacts[2];

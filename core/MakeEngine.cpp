@@ -1,5 +1,5 @@
-// The small explicit set of engine instantiations: {Hooke, Hertz} x {frictionless, Cundall-Strack}
-// x {walls, no walls}, for every enabled execution space. A scene pays only for what it uses.
+// The small explicit set of engine instantiations: {Hooke, Hertz} x {frictionless, Cundall-Strack,
+// Cundall-Strack with rolling resistance} x {walls, no walls}, for every enabled execution space. A scene pays only for what it uses.
 #include <stdexcept>
 
 #include "core/Engine.hpp"
@@ -20,10 +20,16 @@ std::unique_ptr<Engine> with_walls(const EngineSetup& s, const Start& p,
 // The law the setup names, from either kind of start.
 template <class Space, class Start>
 std::unique_ptr<Engine> with_law(const EngineSetup& s, const Start& start, std::function<void(const std::string&)> warn) {
-  if (s.normal_model == "hooke")
+  const bool rolling = s.params.mu_roll > 0;
+  if (rolling && !s.friction) throw std::invalid_argument("rolling resistance (mu_roll > 0) needs friction = true");
+  if (s.normal_model == "hooke") {
+    if (rolling) return with_walls<Space, HookeRolling>(s, start, warn);
     return s.friction ? with_walls<Space, HookeHistory>(s, start, warn) : with_walls<Space, HookeFrictionless>(s, start, warn);
-  if (s.normal_model == "hertz")
+  }
+  if (s.normal_model == "hertz") {
+    if (rolling) return with_walls<Space, HertzRolling>(s, start, warn);
     return s.friction ? with_walls<Space, HertzHistory>(s, start, warn) : with_walls<Space, HertzFrictionless>(s, start, warn);
+  }
   throw std::invalid_argument("unknown normal contact model '" + s.normal_model + "' (allowed: hooke, hertz)");
 }
 }  // namespace

@@ -125,6 +125,8 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   p.gamma_t = 0.5 * p.gamma_n;
   tc.get("gamma_t", p.gamma_t, 0, 1e12);
   tc.get("mu", p.mu, 0, 1e6);
+  tc.get("mu_roll", p.mu_roll, 0, 10);
+  if (p.mu_roll > 0 && !s.friction) tc.fail("mu_roll", "needs friction = true (rolling resistance acts on spinning spheres)");
   tc.get("limit_damping", p.limit_damping);
   tc.reject_unknown();
 
@@ -161,8 +163,11 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ConfigTable tp = doc.table("parallel");
   tp.get("px", s.parallel.grid[0], 0, 1e6);
   tp.get("py", s.parallel.grid[1], 0, 1e6);
-  if ((s.parallel.grid[0] == 0) != (s.parallel.grid[1] == 0))
-    tp.fail(s.parallel.grid[0] == 0 ? "px" : "py", "must be given with its partner (both 0: chosen from the rank count)");
+  if ((s.parallel.grid[0] == 0) != (s.parallel.grid[1] == 0)) {
+    const bool x = s.parallel.grid[0] != 0;
+    tp.fail(x ? "px" : "py", std::string("is given without parallel.") + (x ? "py" : "px") +
+                                 " (give both, or neither: the grid is then chosen from the rank count)");
+  }
   tp.reject_unknown();
   return c;
 }
@@ -193,7 +198,9 @@ std::string describe(const RunConfig& c) {
   o << "\ncontact: " << s.normal_model << (s.friction ? " with Cundall-Strack friction" : ", frictionless")
     << "\n  kn = " << p.kn << ", kt = " << p.kt << ", gamma_n = " << p.gamma_n << (c.restitution > 0 ? " (from e)" : "")
     << ", gamma_t = " << p.gamma_t << (p.gamma_t == 0.5 * p.gamma_n ? " (= gamma_n/2, LAMMPS' default)" : "")
-    << ", mu = " << p.mu << "\n  normal force " << (p.limit_damping ? "clipped at zero (never attractive)" : "may turn attractive at the end of a contact (LAMMPS default)")
+    << ", mu = " << p.mu
+    << (p.mu_roll > 0 ? ", rolling resistance mu_roll = " + std::to_string(p.mu_roll) + " (torque mu_roll R_eff |F_n|)" : std::string(", no rolling resistance"))
+    << "\n  normal force " << (p.limit_damping ? "clipped at zero (never attractive)" : "may turn attractive at the end of a contact (LAMMPS default)")
     << "\n  frozen (base) partners have infinite mass: m_eff = m_i"
     << "\ngravity: g = " << s.gravity.g << " at theta = " << s.gravity.theta_deg << " deg, g (sin theta, 0, -cos theta)"
     << "\nrun: dt = " << s.dt << ", steps = " << c.steps << ", skin = " << s.skin << " (rebuild at half the skin)"

@@ -130,7 +130,8 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
   std::string description() const override {
     std::ostringstream s;
     s << "soft-sphere DEM on " << Space::name() << ", normal " << Law::normal_model::name << ", tangential "
-      << Law::tangential_model::name << (HasWalls ? ", with walls" : ", no walls");
+      << Law::tangential_model::name << (Law::has_rolling ? ", rolling resistance" : "")
+      << (HasWalls ? ", with walls" : ", no walls");
     if (domain_) s << ", " << domain_->decomposition().describe();
     return s.str();
   }

@@ -14,6 +14,7 @@ struct ContactGeometry {
   double meff;    // m_i m_j / (m_i + m_j); m_i when the partner is frozen or a wall (infinite mass)
   Vec3 vr;        // v_i - v_j
   Vec3 wr;        // (R_i omega_i + R_j omega_j) / r: rotational part of the contact-point velocity
+  Vec3 wrel;      // omega_i - omega_j (omega_i on a wall): filled only for laws with rolling resistance
 };
 
 // The outcome of one contact evaluation, seen from particle i.
@@ -27,6 +28,7 @@ struct ContactForce {
   // the tangential dashpot. The loop turns them into dissipated power with the full-step velocity.
   Vec3 fd_n, fd_t;
   bool sliding = false;  // the tangential force is at the Coulomb limit
+  Vec3 torque_roll;      // rolling-resistance torque on i (its partner gets the opposite)
 };
 
 }  // namespace repose

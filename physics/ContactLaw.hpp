@@ -1,22 +1,26 @@
 #pragma once
-// A contact law = a normal model (Hooke, Hertz) x a tangential model (Frictionless, CundallStrack),
-// composed at compile time like HOOMD-blue's pair evaluators: the generic contact loop in core/
-// calls evaluate() and never knows which law it runs, and a frictionless law carries no history.
+// A contact law = a normal model (Hooke, Hertz) x a tangential model (Frictionless, CundallStrack)
+// x a rolling model (NoRolling, ConstantTorqueRolling), composed at compile time like HOOMD-blue's
+// pair evaluators: the generic contact loop in core/ calls evaluate() and never knows which law it
+// runs; a frictionless law carries no history, a law without rolling resistance no spin difference.
 #include "physics/ContactGeometry.hpp"
 #include "physics/ContactParams.hpp"
 #include "physics/CundallStrack.hpp"
 #include "physics/Frictionless.hpp"
 #include "physics/HertzNormal.hpp"
 #include "physics/HookeNormal.hpp"
+#include "physics/RollingResistance.hpp"
 
 namespace repose {
 
-template <class Normal, class Tangential>
+template <class Normal, class Tangential, class Rolling = NoRolling>
 struct ContactLaw {
   using normal_model = Normal;
   using tangential_model = Tangential;
   static constexpr bool has_history = Tangential::has_history;
   static constexpr bool needs_rotation = Tangential::has_history;
+  static constexpr bool has_rolling = Rolling::active;
+  static_assert(!has_rolling || has_history, "rolling resistance needs friction (spinning spheres)");
 
   // Evaluates the contact of i with its partner; `shear` is the pair's tangential spring, advanced
   // by one step when `update` (false only for the force evaluation before the first step).
@@ -40,6 +44,7 @@ struct ContactLaw {
       const Vec3 vtr = vt + cross(g.del, g.wr);  // contact-point velocity, rotation included
       Tangential::apply(p, dt, scale, g, vtr, shear, update, out);
     }
+    if constexpr (has_rolling) Rolling::apply(p, dt, g, out);
     return out;
   }
 };
@@ -48,5 +53,7 @@ using HookeFrictionless = ContactLaw<HookeNormal, Frictionless>;
 using HookeHistory = ContactLaw<HookeNormal, CundallStrack>;
 using HertzFrictionless = ContactLaw<HertzNormal, Frictionless>;
 using HertzHistory = ContactLaw<HertzNormal, CundallStrack>;
+using HookeRolling = ContactLaw<HookeNormal, CundallStrack, ConstantTorqueRolling>;
+using HertzRolling = ContactLaw<HertzNormal, CundallStrack, ConstantTorqueRolling>;
 
 }  // namespace repose

@@ -44,6 +44,9 @@ TEST(Config, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("[run]\nsteps = 1.5\n").find("key 'run.steps' must be an integer"), std::string::npos);
   EXPECT_NE(error_of("[run\nsteps = 1\n").find("bad.toml:1:"), std::string::npos);
   EXPECT_NE(error_of("", {"contact.mu=abc"}).find("key 'contact.mu' must be a number"), std::string::npos);
+  EXPECT_NE(error_of("[contact]\nfriction = false\nmu_roll = 0.1\n").find("bad.toml:3: key 'contact.mu_roll' needs friction = true"),
+            std::string::npos);
+  EXPECT_NE(error_of("[parallel]\npx = 2\n").find("bad.toml:2: key 'parallel.px' is given without parallel.py"), std::string::npos);
 }
 
 TEST(Config, OverridesAndRestitution) {

@@ -62,9 +62,9 @@ class PairForces : public ::testing::Test {};
 TYPED_TEST_SUITE(PairForces, Backends, BackendName);
 
 // Two spheres in random overlapping configurations with random velocities and spins, gids in
-// either order: f_0 == -f_1 bit for bit, for every law.
+// either order: f_0 == -f_1 bit for bit, for every law (rolling resistance included).
 template <class Space, class Law>
-void check_antisymmetry(const char* normal, bool friction) {
+void check_antisymmetry(const char* normal, bool friction, double mu_roll = 0.0) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(-1, 1);
   int touching = 0;
@@ -72,6 +72,7 @@ void check_antisymmetry(const char* normal, bool friction) {
     EngineSetup s = free_space();
     s.normal_model = normal;
     s.friction = friction;
+    s.params.mu_roll = mu_roll;
     s.dt = 1e-5;
     Ball a{{10, 10, 10}, {u(rng), u(rng), u(rng)}, {5 * u(rng), 5 * u(rng), 5 * u(rng)}, 0.5 + 0.1 * u(rng)};
     Vec3 dir{u(rng), u(rng), u(rng)};
@@ -95,6 +96,7 @@ TYPED_TEST(PairForces, ExactlyAntisymmetric) {
   check_antisymmetry<TypeParam, HookeHistory>("hooke", true);
   check_antisymmetry<TypeParam, HertzHistory>("hertz", true);
   check_antisymmetry<TypeParam, HookeFrictionless>("hooke", false);
+  check_antisymmetry<TypeParam, HertzRolling>("hertz", true, 0.1);
 }
 
 }  // namespace repose::test

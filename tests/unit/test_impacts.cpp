@@ -3,6 +3,8 @@
 // and the rigid-body gross-sliding limit of an oblique impact.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "Backends.hpp"
@@ -157,6 +159,37 @@ TYPED_TEST(Impacts, ObliqueGrossSliding) {
   const double dvt = p.v(0, 0) - vt;
   EXPECT_NEAR(dvt / (-s.params.mu * (1 + e) * vn), 1.0, 5e-3);
   EXPECT_NEAR(0.5 * std::fabs(p.omega(0, 1)) / (2.5 * s.params.mu * (1 + e) * vn), 1.0, 5e-3);
+}
+
+// A sphere rolling without slipping on a flat wall under vertical gravity: without rolling
+// resistance it keeps its speed; with it (torque mu_roll R m g) it decelerates at 5/7 mu_roll g
+// (m a = -F, I a / R = F R - M). Measured between t = 0.2 (the rest overlap has settled) and 1.2.
+template <class Space>
+double rolling_deceleration(double mu_roll) {
+  EngineSetup s = free_space();
+  s.gravity = {1.0, 0.0};
+  s.params.mu_roll = mu_roll;
+  PlaneWall w;
+  w.params = s.params;
+  s.walls.push_back(w);
+  const double v0 = 1.0, r = 0.5, rest = 1.0 / s.params.kn;  // m g / k_n
+  Ball b{{10, 10, r - rest}, {v0, 0, 0}, {0, v0 / r, 0}};
+  auto engine = make_engine<Space>(s, make_particles({b}));
+  engine->run(2000);
+  const double v1 = engine->host_state().v(0, 0);
+  engine->run(10000);
+  const HostParticles p = engine->host_state();
+  EXPECT_NEAR(p.omega(0, 1) * r / p.v(0, 0), 1.0, 1e-3) << "the sphere must still roll without slipping";
+  return (p.v(0, 0) - v1) / (10000 * s.dt);
+}
+
+TYPED_TEST(Impacts, RollingResistanceStopsARollingSphere) {
+  EXPECT_NEAR(rolling_deceleration<TypeParam>(0.0), 0.0, 1e-6);
+  for (double mu_roll : {0.02, 0.1}) {
+    const double a = rolling_deceleration<TypeParam>(mu_roll);
+    std::printf("mu_roll %.2f: deceleration %.6f, closed form %.6f\n", mu_roll, -a, 5.0 / 7.0 * mu_roll);
+    EXPECT_NEAR(a / (-5.0 / 7.0 * mu_roll), 1.0, 1e-3) << "mu_roll " << mu_roll;
+  }
 }
 
 }  // namespace repose::test
