@@ -13,3 +13,6 @@ target_link_libraries(bench_analysis PRIVATE repose_core)
 
 add_executable(bench_scaling bench_scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE repose_core MPI::MPI_C)
+
+add_executable(bench_speed_error bench_speed_error.cpp)
+target_link_libraries(bench_speed_error PRIVATE repose_core)

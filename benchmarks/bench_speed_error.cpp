@@ -1,0 +1,138 @@
+// Speed against error for the contact model's two numerical knobs (issue 8): the time step at the
+// paper's stiffness (dt = t_c/10 ... t_c/200) and the stiffness at a fixed t_c/dt = 50 (k_n = 2e4
+// ... 2e7, gamma_n scaled with sqrt(k_n) so that the restitution stays 0.88). For every point:
+// - cost: particle-steps per second of a small chute (8 x 5, 400 flowing spheres, the fill falling
+//   onto the base at 24 degrees for 4 tau) and the wall time per simulated tau that gives;
+// - errors against exact references: the restitution and contact time of a binary impact
+//   against the closed forms (mean absolute error over 8 contact phases), the energy-ledger
+//   residual of the chute per tau (|E(T) - E(0) + dissipated| / dissipated / T; exact: 0), and the
+//   mean overlap of the chute's contacts at the end relative to the diameter (the rigid limit: 0).
+// Prints one line per point; scripts/speed_error_report.py turns them into the table and the
+// Pareto plot of docs/performance.md.
+//
+//   bench_speed_error [--tau 4]
+#include <Kokkos_Core.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "core/ChuteScene.hpp"
+#include "core/Engine.hpp"
+#include "core/ExecutionSpaces.hpp"
+#include "physics/Restitution.hpp"
+
+using namespace repose;
+
+namespace {
+
+struct Point {
+  const char* sweep;
+  double kn, gamma_n, dt;
+};
+
+// Mean |error| over contact phases of the restitution and the contact time of two equal spheres.
+void impact_errors(const Point& pt, double& e_err, double& tc_err) {
+  const double meff = 0.5;
+  const double e = hooke_restitution(pt.kn, pt.gamma_n, meff), tc = hooke_contact_time(pt.kn, pt.gamma_n, meff);
+  e_err = tc_err = 0;
+  const int phases = 8;
+  for (int k = 0; k < phases; ++k) {
+    EngineSetup s;
+    s.box.hi[0] = s.box.hi[1] = 20;
+    s.gravity = {0.0, 0.0};
+    s.params.kn = pt.kn;
+    s.params.kt = 2.0 / 7.0 * pt.kn;
+    s.params.gamma_n = pt.gamma_n;
+    s.params.gamma_t = 0.5 * pt.gamma_n;
+    s.friction = false;
+    s.dt = pt.dt;
+    const double v0 = 1.0, gap = v0 * s.dt * (10.0 + (k + 0.5) / phases);
+    HostParticles p(2);
+    for (int i = 0; i < 2; ++i) {
+      p.x(i, 0) = p.x(i, 1) = 10;
+      p.x(i, 2) = 10 + (i ? 1 : -1) * (0.5 + 0.5 * gap);
+      p.v(i, 2) = (i ? -0.5 : 0.5) * v0;
+      p.radius(i) = 0.5;
+      p.mass(i) = sphere_mass(0.5, 6.0 / 3.14159265358979323846);
+      p.gid(i) = i;
+    }
+    auto engine = make_engine<DefaultSpace>(s, p);
+    double t_on = -1, t_off = -1, prev = 0;
+    for (long step = 1; step < 1000000 && t_off < 0; ++step) {
+      engine->run(1);
+      const HostParticles q = engine->host_state();
+      const double overlap = 1.0 - (q.x(1, 2) - q.x(0, 2)), t = step * s.dt;
+      if (t_on < 0 && overlap > 0) t_on = t - s.dt * overlap / (overlap - prev);
+      if (t_on >= 0 && overlap <= 0) t_off = t - s.dt * overlap / (overlap - prev);
+      prev = overlap;
+    }
+    const HostParticles q = engine->host_state();
+    e_err += std::fabs((q.v(1, 2) - q.v(0, 2)) / v0 / e - 1.0) / phases;
+    tc_err += std::fabs((t_off - t_on) / tc - 1.0) / phases;
+  }
+}
+
+// The mean overlap over contacts, brute force (the scene is small).
+double mean_overlap(const HostParticles& p, const Box& box) {
+  double sum = 0;
+  int n = 0;
+  for (int i = 0; i < p.n; ++i)
+    for (int j = i + 1; j < p.n; ++j) {
+      Vec3 d{p.x(i, 0) - p.x(j, 0), p.x(i, 1) - p.x(j, 1), p.x(i, 2) - p.x(j, 2)};
+      box.minimum_image(d);
+      const double gap = std::sqrt(norm2(d)) - p.radius(i) - p.radius(j);
+      if (gap < 0 && !(p.flag(i) == Frozen && p.flag(j) == Frozen)) { sum -= gap; ++n; }
+    }
+  return n ? sum / n : 0.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double tau = 4.0;
+  for (int i = 1; i + 1 < argc; i += 2)
+    if (std::string(argv[i]) == "--tau") tau = std::atof(argv[i + 1]);
+  Kokkos::ScopeGuard kokkos(argc, argv);
+  const double kn0 = 2.0e5, gamma0 = 50.0, tc0 = hooke_contact_time(kn0, gamma0, 0.5);
+  std::vector<Point> points;
+  for (double ratio : {10.0, 25.0, 50.0, 100.0, 200.0}) points.push_back({"dt", kn0, gamma0, tc0 / ratio});
+  for (double kn : {2.0e4, 2.0e5, 2.0e6, 2.0e7}) {
+    const double g = gamma0 * std::sqrt(kn / kn0);
+    points.push_back({"kn", kn, g, hooke_contact_time(kn, g, 0.5) / 50.0});
+  }
+  ChuteSpec spec;
+  spec.lx = 8; spec.ly = 5; spec.n_flowing = 400; spec.seed = 2;
+  const Scene scene = build_chute(spec);
+  std::printf("# sweep kn gamma_n dt tc_over_dt p_steps_per_s wall_s_per_tau e_error tc_error ledger_per_tau mean_overlap\n");
+  for (const Point& pt : points) {
+    double e_err = 0, tc_err = 0;
+    impact_errors(pt, e_err, tc_err);
+    EngineSetup s;
+    s.box = scene.box;
+    s.params.kn = pt.kn;
+    s.params.kt = 2.0 / 7.0 * pt.kn;
+    s.params.gamma_n = pt.gamma_n;
+    s.params.gamma_t = 0.5 * pt.gamma_n;
+    s.walls = scene.walls(s.params);
+    s.dt = pt.dt;
+    auto engine = make_engine<DefaultSpace>(s, scene.particles, [](const std::string&) {});
+    const Thermo t0 = engine->thermo();
+    const long steps = long(std::lround(tau / pt.dt));
+    const auto start = std::chrono::steady_clock::now();
+    engine->run(steps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const Thermo t1 = engine->thermo();
+    const double dissipated = (t1.diss_normal + t1.diss_tangential + t1.diss_sliding) - (t0.diss_normal + t0.diss_tangential + t0.diss_sliding);
+    const double ledger = dissipated > 0 ? std::fabs(t1.total() - t0.total()) / dissipated / tau : 0.0;
+    const double rate = t1.n_flowing * double(steps) / wall;
+    std::printf("%s %.3e %.4g %.4e %.1f %.4e %.4e %.3e %.3e %.3e %.3e\n", pt.sweep, pt.kn, pt.gamma_n, pt.dt,
+                hooke_contact_time(pt.kn, pt.gamma_n, 0.5) / pt.dt, rate, wall / tau, e_err, tc_err, ledger,
+                mean_overlap(engine->host_state(), scene.box));
+    std::fflush(stdout);
+  }
+  return 0;
+}

@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""The speed-against-error report: runs benchmarks/bench_speed_error (or reads its output) and
+writes the markdown table and the Pareto plots (wall time per simulated tau against each error,
+the defaults marked) for docs/performance.md.
+
+Usage: speed_error_report.py BENCH_BINARY_OR_OUTPUT.txt [--out DIR]"""
+import argparse
+import os
+import subprocess
+
+import numpy as np
+
+COLUMNS = ["sweep", "kn", "gamma_n", "dt", "tc_over_dt", "rate", "wall_per_tau", "e_error", "tc_error", "ledger", "overlap"]
+ERRORS = [("e_error", "restitution error (binary impact)"), ("tc_error", "contact-time error"),
+          ("ledger", "energy-ledger residual per tau"), ("overlap", "mean overlap / d")]
+
+
+def read(source):
+    text = open(source).read() if source.endswith(".txt") else subprocess.run([source], capture_output=True, text=True, check=True).stdout
+    rows = []
+    for line in text.splitlines():
+        if line.startswith("#") or not line.strip():
+            continue
+        parts = line.split()
+        rows.append(dict(zip(COLUMNS, [parts[0]] + [float(v) for v in parts[1:]])))
+    return text, rows
+
+
+def is_default(r):
+    return abs(r["kn"] - 2e5) < 1 and abs(r["tc_over_dt"] - 50) < 1
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("source")
+    ap.add_argument("--out", default=".")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    text, rows = read(a.source)
+    with open(os.path.join(a.out, "speed_error.txt"), "w") as f:
+        f.write(text)
+    table = ["| sweep | k_n | t_c/dt | particle-steps/s | wall s per tau | e error | t_c error | ledger per tau | mean overlap / d |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        mark = " (default)" if is_default(r) else ""
+        table.append(f"| {r['sweep']}{mark} | {r['kn']:.0e} | {r['tc_over_dt']:.0f} | {r['rate']:.2e} | {r['wall_per_tau']:.3g} | "
+                     f"{r['e_error']:.1e} | {r['tc_error']:.1e} | {r['ledger']:.1e} | {r['overlap']:.1e} |")
+    with open(os.path.join(a.out, "speed_error.md"), "w") as f:
+        f.write("\n".join(table) + "\n")
+    print("\n".join(table))
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(2, 2, figsize=(9, 7))
+    for ax, (key, label) in zip(axes.flat, ERRORS):
+        for sweep, marker in (("dt", "o-"), ("kn", "s-")):
+            pts = [r for r in rows if r["sweep"] == sweep and r[key] > 0]
+            if pts:
+                ax.loglog([r[key] for r in pts], [r["wall_per_tau"] for r in pts], marker,
+                          label="dt sweep (k_n = 2e5)" if sweep == "dt" else "k_n sweep (t_c/dt = 50)")
+        d = [r for r in rows if is_default(r) and r[key] > 0]
+        if d:
+            ax.loglog([d[0][key]], [d[0]["wall_per_tau"]], "r*", markersize=14, label="default")
+        ax.set_xlabel(label)
+        ax.set_ylabel("wall seconds per tau (400 spheres)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        path = os.path.join(a.out, f"speed_error.{ext}")
+        fig.savefig(path, dpi=110)
+        print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
