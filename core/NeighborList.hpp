@@ -80,10 +80,13 @@ struct NeighborList {
 
   // Buffers are reused from build to build and only reallocated, uninitialised, when they must grow:
   // every entry that is read is written first.
+  // `zeroed`: a new buffer starts at zero (history rows, whose unused tail travels with a
+  // migrating particle and must hold numbers).
   template <class V>
-  static void ensure(V& v, const char* label, std::size_t n0, std::size_t n1 = 0) {
+  static void ensure(V& v, const char* label, std::size_t n0, std::size_t n1 = 0, bool zeroed = false) {
     if (v.extent(0) == n0 && (n1 == 0 || v.extent(1) == n1)) return;
-    if (n1 == 0) v = V(Kokkos::view_alloc(std::string(label), Kokkos::WithoutInitializing), n0);
+    if (zeroed) v = n1 == 0 ? V(std::string(label), n0) : V(std::string(label), n0, n1);
+    else if (n1 == 0) v = V(Kokkos::view_alloc(std::string(label), Kokkos::WithoutInitializing), n0);
     else v = V(Kokkos::view_alloc(std::string(label), Kokkos::WithoutInitializing), n0, n1);
   }
 
@@ -221,8 +224,8 @@ struct NeighborList {
   // New history rows: each pair keeps its spring if it was in the previous list (merge of two
   // gid-sorted rows), otherwise starts at zero.
   void carry_history(const Particles<Space>& p, bool have_old) {
-    ensure(partner, "partner", p.n, max_neighbors);
-    ensure(shear, "shear", p.n, max_neighbors);
+    ensure(partner, "partner", p.n, max_neighbors, true);
+    ensure(shear, "shear", p.n, max_neighbors, true);
     const auto old_count = old_count_;
     const auto old_partner = old_partner_;
     const auto old_shear = old_shear_;
