@@ -16,3 +16,6 @@ target_link_libraries(bench_scaling PRIVATE repose_core MPI::MPI_C)
 
 add_executable(bench_speed_error bench_speed_error.cpp)
 target_link_libraries(bench_speed_error PRIVATE repose_core)
+
+add_executable(bench_event_driven bench_event_driven.cpp)
+target_link_libraries(bench_event_driven PRIVATE repose_core)

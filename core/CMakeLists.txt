@@ -5,6 +5,8 @@ add_library(repose_core
   CheckpointFile.cpp
   ChuteScene.cpp
   ConfigReader.cpp
+  GasScene.cpp
+  HardSphereSystem.cpp
   Hdf5File.cpp
   Hdf5Reader.cpp
   LammpsData.cpp

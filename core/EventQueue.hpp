@@ -1,0 +1,86 @@
+#pragma once
+// The event-driven engine's future event list: one entry per particle, its earliest predicted
+// event, in an indexed binary min-heap (every operation O(log N), no stale entries, memory O(N)).
+// Events that a partner's collision made obsolete are invalidated lazily: each event carries the
+// partner's collision count at prediction, and an event whose partner has collided since is
+// re-predicted when it reaches the top (the scheme of Rapaport and of DynamO's single-event
+// particle lists, with the heap keyed by particle).
+#include <cstdint>
+#include <vector>
+
+namespace repose {
+
+enum class EventKind : std::uint8_t { None, Sphere, Obstacle, Wall, Cell };
+
+struct Event {
+  double time = 0;
+  EventKind kind = EventKind::None;
+  std::int8_t axis = 0;    // Cell: the axis crossed; Wall: the wall index
+  std::int8_t dir = 0;     // Cell: +1 or -1
+  int partner = -1;        // Sphere, Obstacle: the other particle
+  std::uint32_t partner_collisions = 0;  // Sphere: the partner's collision count at prediction
+};
+
+class EventQueue {
+ public:
+  void reset(int n) {
+    events_.assign(n, Event{});
+    heap_.resize(n);
+    slot_.resize(n);
+    for (int i = 0; i < n; ++i) { heap_[i] = {never_time(), i}; slot_[i] = i; events_[i].time = never_time(); }
+  }
+  bool empty() const { return heap_.empty(); }
+  int top() const { return heap_[0].particle; }
+  const Event& event(int i) const { return events_[i]; }
+  double top_time() const { return heap_[0].time; }
+
+  // Replaces particle i's event.
+  void set(int i, const Event& e) {
+    events_[i] = e;
+    const int k = slot_[i];
+    const double old = heap_[k].time;
+    heap_[k].time = e.time;
+    if (e.time < old) sift_up(k); else sift_down(k);
+  }
+
+  static double never_time() { return 1e300; }
+
+ private:
+  // The heap holds the times themselves (not indices into events_): sifting touches one array.
+  struct Entry {
+    double time;
+    int particle;
+  };
+  std::vector<Event> events_;
+  std::vector<Entry> heap_;
+  std::vector<int> slot_;
+
+  bool before(int a, int b) const { return heap_[a].time < heap_[b].time; }
+  void swap_slots(int a, int b) {
+    std::swap(heap_[a], heap_[b]);
+    slot_[heap_[a].particle] = a;
+    slot_[heap_[b].particle] = b;
+  }
+  void sift_up(int k) {
+    while (k > 0) {
+      const int parent = (k - 1) / 2;
+      if (!before(k, parent)) return;
+      swap_slots(k, parent);
+      k = parent;
+    }
+  }
+  void sift_down(int k) {
+    const int n = int(heap_.size());
+    for (;;) {
+      const int l = 2 * k + 1, r = l + 1;
+      int m = k;
+      if (l < n && before(l, m)) m = l;
+      if (r < n && before(r, m)) m = r;
+      if (m == k) return;
+      swap_slots(k, m);
+      k = m;
+    }
+  }
+};
+
+}  // namespace repose

@@ -1,0 +1,420 @@
+#include "core/HardSphereSystem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/NumericalError.hpp"
+#include "core/PolynomialRoots.hpp"
+
+namespace repose {
+
+namespace {
+double component(const Vec3& a, int d) { return d == 0 ? a.x : (d == 1 ? a.y : a.z); }
+double& component(Vec3& a, int d) { return d == 0 ? a.x : (d == 1 ? a.y : a.z); }
+}  // namespace
+
+HardSphereSystem::HardSphereSystem(const HardSphereSetup& setup, const HostParticles& p, double overlap_tolerance)
+    : setup_(setup) {
+  const int n = p.n;
+  s_.resize(n);
+  omega_.resize(n);
+  image_.resize(n);
+  gid_.resize(n);
+  double rmax = 0;
+  for (int i = 0; i < n; ++i) {
+    Sphere& s = s_[i];
+    s.x = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
+    s.v = {p.v(i, 0), p.v(i, 1), p.v(i, 2)};
+    s.radius = p.radius(i);
+    s.frozen = p.flag(i) == Frozen;
+    s.inv_mass = s.frozen ? 0.0 : 1.0 / p.mass(i);
+    if (s.frozen) s.v = {0, 0, 0};
+    omega_[i] = s.frozen ? Vec3{0, 0, 0} : Vec3{p.omega(i, 0), p.omega(i, 1), p.omega(i, 2)};
+    image_[i] = {p.image(i, 0), p.image(i, 1), 0};
+    gid_[i] = p.gid(i);
+    mass_.push_back(p.mass(i));
+    rmax = std::max(rmax, s.radius);
+  }
+  periodic_[2] = setup.periodic_z;
+  for (int d = 0; d < 3; ++d) period_[d] = setup.box.length(d);
+  build_cells(2.0 * rmax);
+  check_overlaps(overlap_tolerance);
+  queue_.reset(n);
+  for (int i = 0; i < n; ++i)
+    if (!s_[i].frozen) predict(i);
+}
+
+void HardSphereSystem::build_cells(double reach) {
+  for (int d = 0; d < 3; ++d) {
+    if (periodic_[d]) {
+      nc_[d] = int(std::floor(period_[d] / reach));
+      if (nc_[d] < 3) {
+        std::ostringstream m;
+        m << "event-driven engine: the box length " << period_[d] << " in " << "xyz"[d]
+          << " is below three sphere diameters (" << 3 * reach << "); enlarge the box";
+        throw std::invalid_argument(m.str());
+      }
+      cell_lo_[d] = setup_.box.lo[d];
+      cell_len_[d] = period_[d] / nc_[d];
+      continue;
+    }
+    // Open in z: a grid over the particles' extent with head room; the top and bottom layers
+    // reach to infinity, so a sphere above the grid is still found by its neighbours.
+    double lo = 1e300, hi = -1e300;
+    for (const Sphere& s : s_) { lo = std::min(lo, s.x.z); hi = std::max(hi, s.x.z); }
+    if (s_.empty()) lo = hi = 0;
+    const double top = hi + std::max(10 * reach, 0.5 * (hi - lo));
+    cell_len_[d] = reach;
+    cell_lo_[d] = lo - reach;
+    nc_[d] = std::max(3, int(std::ceil((top - cell_lo_[d]) / reach)));
+  }
+  head_.assign(std::size_t(nc_[0]) * nc_[1] * nc_[2], -1);
+  next_.assign(s_.size(), -1);
+  prev_.assign(s_.size(), -1);
+  for (int i = 0; i < size(); ++i) {
+    const int c = cell_coord(i, 0) + nc_[0] * (cell_coord(i, 1) + nc_[1] * cell_coord(i, 2));
+    insert(i, c);
+  }
+}
+
+int HardSphereSystem::cell_coord(int i, int d) const {
+  const int c = int(std::floor((component(s_[i].x, d) - cell_lo_[d]) / cell_len_[d]));
+  return std::clamp(c, 0, nc_[d] - 1);
+}
+
+void HardSphereSystem::insert(int i, int c) {
+  s_[i].cell = c;
+  prev_[i] = -1;
+  next_[i] = head_[c];
+  if (head_[c] >= 0) prev_[head_[c]] = i;
+  head_[c] = i;
+}
+
+void HardSphereSystem::remove(int i) {
+  if (prev_[i] >= 0) next_[prev_[i]] = next_[i]; else head_[s_[i].cell] = next_[i];
+  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+}
+
+Vec3 HardSphereSystem::position_at(int i, double t) const {
+  const Sphere& s = s_[i];
+  if (s.frozen) return s.x;
+  const double dt = t - s.t;
+  return s.x + dt * (s.v + (0.5 * dt) * setup_.gravity);
+}
+
+Vec3 HardSphereSystem::velocity_at(int i, double t) const {
+  const Sphere& s = s_[i];
+  return s.frozen ? s.v : s.v + (t - s.t) * setup_.gravity;
+}
+
+void HardSphereSystem::advance(int i) {
+  Sphere& s = s_[i];
+  if (s.frozen || s.t == now_) return;
+  s.x = position_at(i, now_);
+  s.v = velocity_at(i, now_);
+  s.t = now_;
+}
+
+Vec3 HardSphereSystem::separation(const Vec3& from, const Vec3& to) const {
+  Vec3 d = to - from;
+  for (int k = 0; k < 3; ++k) {
+    if (!periodic_[k]) continue;
+    double& c = component(d, k);
+    if (c > 0.5 * period_[k]) c -= period_[k]; else if (c < -0.5 * period_[k]) c += period_[k];
+  }
+  return d;
+}
+
+void HardSphereSystem::predict(int i) {
+  advance(i);
+  const Sphere& s = s_[i];
+  if (!(std::isfinite(s.x.x + s.x.y + s.x.z) && std::isfinite(s.v.x + s.v.y + s.v.z))) {
+    std::ostringstream m;
+    m << "event-driven engine: particle gid " << gid_[i] << " has a non-finite position or velocity at t = " << now_
+      << " (after " << counters_.collisions() << " collisions); check the initial state and the collision rule";
+    throw NumericalError(m.str());
+  }
+  Event best;
+  best.time = never;
+  predict_cell_exit(i, best);
+  predict_walls(i, best);
+  predict_partners(i, best);
+  best.time = best.time == never ? EventQueue::never_time() : now_ + best.time;
+  queue_.set(i, best);
+}
+
+// Times in the predict_* functions are relative to now_; each lowers best.time when it can.
+void HardSphereSystem::predict_cell_exit(int i, Event& best) const {
+  const Sphere& s = s_[i];
+  int c = s.cell;
+  for (int d = 0; d < 3; ++d) {
+    const int cd = c % nc_[d];
+    c /= nc_[d];
+    const double x = component(s.x, d), v = component(s.v, d), a = component(setup_.gravity, d);
+    auto consider = [&](double t, int dir) {
+      if (t < best.time) { best = Event{}; best.time = t; best.kind = EventKind::Cell; best.axis = d; best.dir = dir; }
+    };
+    if (periodic_[d] || cd < nc_[d] - 1) consider(first_falling_zero_drift(cell_lo_[d] + (cd + 1) * cell_len_[d] - x, v, a), 1);
+    if (periodic_[d] || cd > 0) consider(first_falling_zero_drift(x - cell_lo_[d] - cd * cell_len_[d], -v, -a), -1);
+  }
+}
+
+void HardSphereSystem::predict_walls(int i, Event& best) const {
+  const Sphere& s = s_[i];
+  for (int w = 0; w < int(setup_.walls.size()); ++w) {
+    const PlaneWall& wall = setup_.walls[w];
+    const Vec3& n = wall.normal;
+    const double t = first_falling_zero_drift(dot(n, s.x - wall.point) - s.radius, -dot(n, s.v), -dot(n, setup_.gravity));
+    if (t < best.time) { best = Event{}; best.time = t; best.kind = EventKind::Wall; best.axis = w; }
+  }
+}
+
+template <class Visit>
+void HardSphereSystem::for_each_neighbor_cell(int cell, Visit&& visit) const {
+  const int c[3] = {cell % nc_[0], (cell / nc_[0]) % nc_[1], cell / (nc_[0] * nc_[1])};
+  int k[3];
+  double shift[3];  // what to add to a position in that cell to see it from this one (periodic images)
+  for (int dz = -1; dz <= 1; ++dz) {
+    if (!axis_neighbor(c, 2, dz, k, shift)) continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      axis_neighbor(c, 1, dy, k, shift);
+      for (int dx = -1; dx <= 1; ++dx) {
+        axis_neighbor(c, 0, dx, k, shift);
+        visit(k[0] + nc_[0] * (k[1] + nc_[1] * k[2]), Vec3{shift[0], shift[1], shift[2]});
+      }
+    }
+  }
+}
+
+bool HardSphereSystem::axis_neighbor(const int* c, int d, int step, int* k, double* shift) const {
+  k[d] = c[d] + step;
+  shift[d] = 0;
+  if (k[d] >= 0 && k[d] < nc_[d]) return true;
+  if (!periodic_[d]) return false;
+  shift[d] = k[d] < 0 ? -period_[d] : period_[d];
+  k[d] = k[d] < 0 ? nc_[d] - 1 : 0;
+  return true;
+}
+
+void HardSphereSystem::predict_partners(int i, Event& best) const {
+  const Sphere& s = s_[i];
+  const Vec3 half_g = 0.5 * setup_.gravity;
+  for_each_neighbor_cell(s.cell, [&](int cell, const Vec3& shift) {
+    const Vec3 origin = s.x - shift;
+    for (int j = head_[cell]; j >= 0; j = next_[j]) {
+      if (j == i) continue;
+      const Sphere& o = s_[j];
+      const double sigma = s.radius + o.radius;
+      double t;
+      if (!o.frozen) {
+        // Both fall alike: the relative flight is a straight line.
+        const double dt = now_ - o.t;
+        const Vec3 r = o.x + dt * (o.v + dt * half_g) - origin;
+        const Vec3 v = o.v + (2 * dt) * half_g - s.v;
+        const double b = dot(r, v);
+        if (b >= 0) continue;
+        t = first_falling_zero_quadratic(norm2(r) - sigma * sigma, 2 * b, norm2(v));
+      } else {
+        // A falling sphere against a fixed one: |d0 + d1 t + d2 t^2|^2 - sigma^2, a quartic.
+        const Vec3 d0 = origin - o.x, d1 = s.v, d2 = half_g;
+        Polynomial f;
+        f.deg = 4;
+        f.c[0] = norm2(d0) - sigma * sigma;
+        f.c[1] = 2 * dot(d0, d1);
+        f.c[2] = norm2(d1) + 2 * dot(d0, d2);
+        f.c[3] = 2 * dot(d1, d2);
+        f.c[4] = norm2(d2);
+        t = first_falling_zero(f, 0, best.time);
+      }
+      if (t < best.time) {
+        best = Event{};
+        best.time = t;
+        best.kind = o.frozen ? EventKind::Obstacle : EventKind::Sphere;
+        best.partner = j;
+        best.partner_collisions = o.collisions;
+      }
+    }
+  });
+}
+
+void HardSphereSystem::run_until(double t_end) {
+  long stalled = 0;
+  const long stall_limit = 1000 + 100 * long(s_.size());
+  while (!queue_.empty() && queue_.top_time() <= t_end) {
+    const int i = queue_.top();
+    const Event e = queue_.event(i);
+    stalled = e.time > now_ * (1 + 1e-14) + 1e-300 ? 0 : stalled + 1;
+    now_ = e.time;
+    if (stalled > stall_limit) {
+      std::ostringstream m;
+      m << "event-driven engine: inelastic collapse near particle gid " << gid_[i] << " at t = " << now_ << " ("
+        << stalled << " events without time advancing); cure: the TC model (collision.t_c > 0), velocity-dependent "
+        << "restitution (collision.v_bizon > 0), or the soft-sphere engine for this scene";
+      throw NumericalError(m.str());
+    }
+    process(i, e);
+  }
+  now_ = t_end;
+  for (int i = 0; i < size(); ++i) advance(i);
+}
+
+void HardSphereSystem::process(int i, const Event& e) {
+  switch (e.kind) {
+    case EventKind::Sphere:
+      if (s_[e.partner].collisions != e.partner_collisions) {  // the partner moved on: re-predict
+        ++counters_.repredicted;
+        predict(i);
+        return;
+      }
+      collide_pair(i, e.partner, false);
+      return;
+    case EventKind::Obstacle: collide_pair(i, e.partner, true); return;
+    case EventKind::Wall: collide_wall(i, e.axis); return;
+    case EventKind::Cell: cross_cell(i, e); return;
+    case EventKind::None: queue_.set(i, Event{EventQueue::never_time()}); return;
+  }
+}
+
+void HardSphereSystem::cross_cell(int i, const Event& e) {
+  advance(i);
+  ++counters_.cell;
+  int coord[3], c = s_[i].cell;
+  for (int d = 0; d < 3; ++d) { coord[d] = c % nc_[d]; c /= nc_[d]; }
+  int& k = coord[e.axis];
+  k += e.dir;
+  if (k == nc_[e.axis] || k == -1) {  // through a periodic face: wrap
+    const int shift = k == -1 ? 1 : -1;
+    k = k == -1 ? nc_[e.axis] - 1 : 0;
+    component(s_[i].x, e.axis) += shift * period_[e.axis];
+    image_[i][e.axis] -= shift;
+  }
+  remove(i);
+  insert(i, coord[0] + nc_[0] * (coord[1] + nc_[1] * coord[2]));
+  predict(i);
+}
+
+namespace {
+CollisionBody body(const Vec3& v, const Vec3& omega, double inv_mass, double radius) {
+  // Solid spheres: I = 2/5 m R^2.
+  const double inv_inertia = inv_mass > 0 ? inv_mass / (0.4 * radius * radius) : 0.0;
+  return CollisionBody{v, omega, inv_mass, inv_inertia, radius};
+}
+}  // namespace
+
+void HardSphereSystem::collide_pair(int i, int j, bool obstacle) {
+  advance(i);
+  advance(j);
+  Sphere &a = s_[i], &b = s_[j];
+  const Vec3 r = separation(a.x, b.x);
+  const Vec3 n = (1.0 / std::sqrt(norm2(r))) * r;
+  const double tc = setup_.rule.t_c;
+  const bool elastic = tc > 0 && (now_ - a.last_collision < tc || (!obstacle && now_ - b.last_collision < tc));
+  CollisionBody ba = body(a.v, omega_[i], a.inv_mass, a.radius), bb = body(b.v, omega_[j], b.inv_mass, b.radius);
+  const CollisionOutcome out = collide(ba, bb, n, setup_.rule, elastic);
+  a.v = ba.v; omega_[i] = ba.omega;
+  a.last_collision = now_;
+  ++a.collisions;
+  if (!obstacle) {
+    b.v = bb.v; omega_[j] = bb.omega;
+    b.last_collision = now_;
+    ++b.collisions;
+  }
+  ++(obstacle ? counters_.obstacle : counters_.sphere);
+  if (elastic) ++counters_.elastic_tc;
+  account(i, j, r, out);
+  predict(i);
+  if (!obstacle) predict(j);
+}
+
+void HardSphereSystem::collide_wall(int i, int w) {
+  advance(i);
+  Sphere& a = s_[i];
+  const Vec3 n = -setup_.walls[w].normal;
+  const double tc = setup_.rule.t_c;
+  const bool elastic = tc > 0 && now_ - a.last_collision < tc;
+  CollisionBody ba = body(a.v, omega_[i], a.inv_mass, a.radius), wall;
+  const CollisionOutcome out = collide(ba, wall, n, setup_.rule, elastic);
+  a.v = ba.v; omega_[i] = ba.omega;
+  a.last_collision = now_;
+  ++a.collisions;
+  ++counters_.wall;
+  if (elastic) ++counters_.elastic_tc;
+  account(i, -1, a.radius * n, out);
+  predict(i);
+}
+
+void HardSphereSystem::account(int a, int b, const Vec3& r, const CollisionOutcome& out) {
+  dissipated_ += out.dissipated;
+  const double rr[3] = {r.x, r.y, r.z}, jj[3] = {out.impulse.x, out.impulse.y, out.impulse.z};
+  for (int p = 0; p < 3; ++p)
+    for (int q = 0; q < 3; ++q) virial_[3 * p + q] -= rr[p] * jj[q];
+  if (records_) records_->push_back(CollisionRecord{a, b, out.impulse});
+}
+
+void HardSphereSystem::check_overlaps(double tolerance) const {
+  for (int i = 0; i < size(); ++i) {
+    if (s_[i].frozen) continue;
+    for_each_neighbor_cell(s_[i].cell, [&](int cell, const Vec3& shift) {
+      for (int j = head_[cell]; j >= 0; j = next_[j]) {
+        if (j == i || (!s_[j].frozen && j < i)) continue;
+        const double diameter = 2 * std::min(s_[i].radius, s_[j].radius);
+        const double gap = std::sqrt(norm2(s_[j].x + shift - s_[i].x)) - s_[i].radius - s_[j].radius;
+        if (gap >= -tolerance * diameter) continue;
+        std::ostringstream m;
+        m << "event-driven engine: spheres gid " << gid_[i] << " and " << gid_[j] << " overlap by " << -gap / diameter
+          << " of a diameter at the start; hard spheres may not overlap (cure: start from a non-overlapping state, "
+          << "or let the hybrid's soft-to-hard conversion separate them)";
+        throw NumericalError(m.str());
+      }
+    });
+  }
+}
+
+void HardSphereSystem::copy_to(HostParticles& p) const {
+  for (int i = 0; i < size(); ++i) {
+    const Vec3 x = position_at(i, now_), v = velocity_at(i, now_);
+    p.x(i, 0) = x.x; p.x(i, 1) = x.y; p.x(i, 2) = x.z;
+    p.v(i, 0) = v.x; p.v(i, 1) = v.y; p.v(i, 2) = v.z;
+    p.omega(i, 0) = omega_[i].x; p.omega(i, 1) = omega_[i].y; p.omega(i, 2) = omega_[i].z;
+    p.image(i, 0) = image_[i][0];
+    p.image(i, 1) = image_[i][1];
+  }
+}
+
+Vec3 HardSphereSystem::unwrapped(int i) const {
+  Vec3 x = position_at(i, now_);
+  for (int d = 0; d < 3; ++d) component(x, d) += image_[i][d] * period_[d];
+  return x;
+}
+
+double HardSphereSystem::rotational_energy() const {
+  double e = 0;
+  for (int i = 0; i < size(); ++i)
+    if (!s_[i].frozen) e += 0.5 * 0.4 * mass_[i] * s_[i].radius * s_[i].radius * norm2(omega_[i]);
+  return e;
+}
+
+double HardSphereSystem::kinetic_energy() const {
+  double e = 0;
+  for (int i = 0; i < size(); ++i)
+    if (!s_[i].frozen) e += 0.5 * mass_[i] * norm2(velocity_at(i, now_));
+  return e + rotational_energy();
+}
+
+double HardSphereSystem::potential_energy() const {
+  double e = 0;
+  for (int i = 0; i < size(); ++i)
+    if (!s_[i].frozen) e -= mass_[i] * dot(setup_.gravity, unwrapped(i));
+  return e;
+}
+
+void HardSphereSystem::set_gravity(const Vec3& g) {
+  for (int i = 0; i < size(); ++i) advance(i);
+  setup_.gravity = g;
+  for (int i = 0; i < size(); ++i)
+    if (!s_[i].frozen) predict(i);
+}
+
+}  // namespace repose

@@ -1,0 +1,123 @@
+#pragma once
+// Event-driven (hard-sphere) dynamics: exact ballistic flights under gravity between
+// instantaneous collisions. Host-only and serial (an event loop is sequential by nature; the
+// soft-sphere engine is the parallel one). Particles are advanced lazily: each keeps its state
+// at its own last event time and is moved only when an event involves it.
+//
+// Events: sphere-sphere collisions (a quadratic: both feel the same gravity), collisions with
+// frozen spheres (infinite-mass obstacles: a quartic under gravity), flat walls, and cell
+// crossings of a uniform cell grid (cells at least one interaction range wide, so a particle's
+// partners before it leaves its cell are in the 27 cells around it). Periodic in x and y, and in
+// z when asked (a homogeneous gas); otherwise the lowest and highest cell layers are open-ended.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/Box.hpp"
+#include "core/EventQueue.hpp"
+#include "core/Particles.hpp"
+#include "core/Vec3.hpp"
+#include "physics/HardSphereCollision.hpp"
+#include "physics/PlaneWall.hpp"
+
+namespace repose {
+
+struct HardSphereSetup {
+  Box box;
+  bool periodic_z = false;  // then box.hi[2] - box.lo[2] is the period
+  Vec3 gravity;
+  HardSphereRule rule;
+  std::vector<PlaneWall> walls;  // point and normal; every collision uses `rule`
+};
+
+// One collision, for the analysis stage: the particles (b = -1 for a wall) and the impulse on a.
+struct CollisionRecord {
+  int a = -1, b = -1;
+  Vec3 impulse;
+};
+
+struct HardSphereCounters {
+  long sphere = 0, obstacle = 0, wall = 0, cell = 0, repredicted = 0, elastic_tc = 0;
+  long collisions() const { return sphere + obstacle + wall; }
+};
+
+class HardSphereSystem {
+ public:
+  // Throws NumericalError if two spheres overlap by more than `overlap_tolerance` of the smaller
+  // diameter (the cure: remove overlaps first, HardSphereSystem::separate_overlaps, or start soft).
+  HardSphereSystem(const HardSphereSetup& setup, const HostParticles& particles, double overlap_tolerance = 1e-9);
+
+  // Processes every event up to time t, then brings all particles to t.
+  void run_until(double t);
+  double time() const { return now_; }
+
+  // The state at time(): positions wrapped into the box, image counts, velocities, spins.
+  void copy_to(HostParticles& p) const;
+
+  double kinetic_energy() const;           // translational + rotational, flowing spheres
+  double rotational_energy() const;
+  double potential_energy() const;         // -m g . x (unwrapped), flowing spheres
+  Vec3 unwrapped(int i) const;              // position at time() plus the periodic images (z too)
+  double dissipated() const { return dissipated_; }
+  const HardSphereCounters& counters() const { return counters_; }
+  // Sum over collisions of -r_ab (x) J_a (the collisional part of the virial, tensor), since the start.
+  const double* virial() const { return virial_; }
+  // Every collision from now on goes to `records` (nullptr: none).
+  void record(std::vector<CollisionRecord>* records) { records_ = records; }
+  void set_gravity(const Vec3& g);
+  int size() const { return int(s_.size()); }
+  const HardSphereSetup& setup() const { return setup_; }
+
+ private:
+  struct Sphere {
+    Vec3 x, v;  // at time t
+    double t = 0;
+    double radius = 0, inv_mass = 0;
+    double last_collision = -1e300;
+    std::uint32_t collisions = 0;
+    int cell = 0;
+    bool frozen = false;
+  };
+  HardSphereSetup setup_;
+  std::vector<Sphere> s_;
+  std::vector<Vec3> omega_;
+  std::vector<std::array<int, 3>> image_;
+  std::vector<std::int64_t> gid_;
+  std::vector<double> mass_;
+  std::vector<int> head_, next_, prev_;
+  int nc_[3] = {1, 1, 1};
+  double cell_lo_[3] = {0, 0, 0}, cell_len_[3] = {1, 1, 1};
+  bool periodic_[3] = {true, true, false};
+  double period_[3] = {0, 0, 0};
+  EventQueue queue_;
+  double now_ = 0, dissipated_ = 0;
+  double virial_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  HardSphereCounters counters_;
+  std::vector<CollisionRecord>* records_ = nullptr;
+
+  void build_cells(double reach);
+  int cell_coord(int i, int axis) const;
+  void insert(int i, int c);
+  void remove(int i);
+  void advance(int i);
+  Vec3 position_at(int i, double t) const;
+  Vec3 velocity_at(int i, double t) const;
+  Vec3 separation(const Vec3& from, const Vec3& to) const;  // minimum image
+  void predict(int i);
+  void predict_cell_exit(int i, Event& best) const;
+  void predict_walls(int i, Event& best) const;
+  void predict_partners(int i, Event& best) const;
+  // visit(cell, shift) for the 27 cells around `cell` (fewer at an open z end); shift: the
+  // periodic image offset to add to positions in that cell.
+  template <class Visit>
+  void for_each_neighbor_cell(int cell, Visit&& visit) const;
+  bool axis_neighbor(const int* c, int d, int step, int* k, double* shift) const;
+  void process(int i, const Event& e);
+  void cross_cell(int i, const Event& e);
+  void collide_pair(int i, int j, bool obstacle);
+  void collide_wall(int i, int w);
+  void account(int a, int b, const Vec3& r, const CollisionOutcome& out);
+  void check_overlaps(double tolerance) const;
+};
+
+}  // namespace repose
