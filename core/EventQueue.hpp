@@ -1,10 +1,12 @@
 #pragma once
 // The event-driven engine's future event list: one entry per particle, its earliest predicted
-// event, in an indexed binary min-heap (every operation O(log N), no stale entries, memory O(N)).
+// event, in an indexed 4-ary min-heap (every operation O(log N), half the depth of a binary heap,
+// so half the cache misses on a large system; no stale entries, memory O(N)).
 // Events that a partner's collision made obsolete are invalidated lazily: each event carries the
 // partner's collision count at prediction, and an event whose partner has collided since is
 // re-predicted when it reaches the top (the scheme of Rapaport and of DynamO's single-event
 // particle lists, with the heap keyed by particle).
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -43,6 +45,20 @@ class EventQueue {
     if (e.time < old) sift_up(k); else sift_down(k);
   }
 
+  // The particles were renumbered: new index k holds old particle old_of_new[k].
+  void permute(const std::vector<int>& old_of_new, const std::vector<int>& new_of_old) {
+    std::vector<Event> moved(events_.size());
+    for (std::size_t k = 0; k < moved.size(); ++k) {
+      moved[k] = events_[old_of_new[k]];
+      if (moved[k].partner >= 0) moved[k].partner = new_of_old[moved[k].partner];
+    }
+    events_.swap(moved);
+    for (std::size_t k = 0; k < heap_.size(); ++k) {
+      heap_[k].particle = new_of_old[heap_[k].particle];
+      slot_[heap_[k].particle] = int(k);
+    }
+  }
+
   static double never_time() { return 1e300; }
 
  private:
@@ -63,7 +79,7 @@ class EventQueue {
   }
   void sift_up(int k) {
     while (k > 0) {
-      const int parent = (k - 1) / 2;
+      const int parent = (k - 1) / 4;
       if (!before(k, parent)) return;
       swap_slots(k, parent);
       k = parent;
@@ -72,10 +88,10 @@ class EventQueue {
   void sift_down(int k) {
     const int n = int(heap_.size());
     for (;;) {
-      const int l = 2 * k + 1, r = l + 1;
+      const int first = 4 * k + 1, last = std::min(first + 4, n);
       int m = k;
-      if (l < n && before(l, m)) m = l;
-      if (r < n && before(r, m)) m = r;
+      for (int c = first; c < last; ++c)
+        if (before(c, m)) m = c;
       if (m == k) return;
       swap_slots(k, m);
       k = m;

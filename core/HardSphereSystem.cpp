@@ -19,31 +19,36 @@ HardSphereSystem::HardSphereSystem(const HardSphereSetup& setup, const HostParti
     : setup_(setup) {
   const int n = p.n;
   s_.resize(n);
+  info_.resize(n);
   omega_.resize(n);
   image_.resize(n);
   gid_.resize(n);
   double rmax = 0;
   for (int i = 0; i < n; ++i) {
     Sphere& s = s_[i];
+    SphereInfo& info = info_[i];
     s.x = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
     s.v = {p.v(i, 0), p.v(i, 1), p.v(i, 2)};
     s.radius = p.radius(i);
-    s.frozen = p.flag(i) == Frozen;
-    s.inv_mass = s.frozen ? 0.0 : 1.0 / p.mass(i);
-    if (s.frozen) s.v = {0, 0, 0};
-    omega_[i] = s.frozen ? Vec3{0, 0, 0} : Vec3{p.omega(i, 0), p.omega(i, 1), p.omega(i, 2)};
+    info.frozen = p.flag(i) == Frozen;
+    info.inv_mass = info.frozen ? 0.0 : 1.0 / p.mass(i);
+    if (info.frozen) s.v = {0, 0, 0};
+    omega_[i] = info.frozen ? Vec3{0, 0, 0} : Vec3{p.omega(i, 0), p.omega(i, 1), p.omega(i, 2)};
     image_[i] = {p.image(i, 0), p.image(i, 1), 0};
     gid_[i] = p.gid(i);
     mass_.push_back(p.mass(i));
+    row_.push_back(i);
     rmax = std::max(rmax, s.radius);
   }
   periodic_[2] = setup.periodic_z;
   for (int d = 0; d < 3; ++d) period_[d] = setup.box.length(d);
   build_cells(2.0 * rmax);
   check_overlaps(overlap_tolerance);
+  interaction_.assign(n, Event{});
   queue_.reset(n);
+  sort_by_cell();
   for (int i = 0; i < n; ++i)
-    if (!s_[i].frozen) predict(i);
+    if (!info_[i].frozen) predict(i);
 }
 
 void HardSphereSystem::build_cells(double reach) {
@@ -71,6 +76,7 @@ void HardSphereSystem::build_cells(double reach) {
     nc_[d] = std::max(3, int(std::ceil((top - cell_lo_[d]) / reach)));
   }
   head_.assign(std::size_t(nc_[0]) * nc_[1] * nc_[2], -1);
+  obstacle_head_ = head_;
   next_.assign(s_.size(), -1);
   prev_.assign(s_.size(), -1);
   for (int i = 0; i < size(); ++i) {
@@ -85,33 +91,34 @@ int HardSphereSystem::cell_coord(int i, int d) const {
 }
 
 void HardSphereSystem::insert(int i, int c) {
-  s_[i].cell = c;
+  info_[i].cell = c;
+  int& head = (info_[i].frozen ? obstacle_head_ : head_)[c];
   prev_[i] = -1;
-  next_[i] = head_[c];
-  if (head_[c] >= 0) prev_[head_[c]] = i;
-  head_[c] = i;
+  next_[i] = head;
+  if (head >= 0) prev_[head] = i;
+  head = i;
 }
 
 void HardSphereSystem::remove(int i) {
-  if (prev_[i] >= 0) next_[prev_[i]] = next_[i]; else head_[s_[i].cell] = next_[i];
+  if (prev_[i] >= 0) next_[prev_[i]] = next_[i]; else (info_[i].frozen ? obstacle_head_ : head_)[info_[i].cell] = next_[i];
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
 }
 
 Vec3 HardSphereSystem::position_at(int i, double t) const {
   const Sphere& s = s_[i];
-  if (s.frozen) return s.x;
+  if (info_[i].frozen) return s.x;
   const double dt = t - s.t;
   return s.x + dt * (s.v + (0.5 * dt) * setup_.gravity);
 }
 
 Vec3 HardSphereSystem::velocity_at(int i, double t) const {
   const Sphere& s = s_[i];
-  return s.frozen ? s.v : s.v + (t - s.t) * setup_.gravity;
+  return info_[i].frozen ? s.v : s.v + (t - s.t) * setup_.gravity;
 }
 
 void HardSphereSystem::advance(int i) {
   Sphere& s = s_[i];
-  if (s.frozen || s.t == now_) return;
+  if (info_[i].frozen || s.t == now_) return;
   s.x = position_at(i, now_);
   s.v = velocity_at(i, now_);
   s.t = now_;
@@ -127,28 +134,59 @@ Vec3 HardSphereSystem::separation(const Vec3& from, const Vec3& to) const {
   return d;
 }
 
+void HardSphereSystem::check_finite(int i) const {
+  const Sphere& s = s_[i];
+  if (std::isfinite(s.x.x + s.x.y + s.x.z) && std::isfinite(s.v.x + s.v.y + s.v.z)) return;
+  std::ostringstream m;
+  m << "event-driven engine: particle gid " << gid_[i] << " has a non-finite position or velocity at t = " << now_
+    << " (after " << counters_.collisions() << " collisions); check the initial state and the collision rule";
+  throw NumericalError(m.str());
+}
+
 void HardSphereSystem::predict(int i) {
   advance(i);
-  const Sphere& s = s_[i];
-  if (!(std::isfinite(s.x.x + s.x.y + s.x.z) && std::isfinite(s.v.x + s.v.y + s.v.z))) {
-    std::ostringstream m;
-    m << "event-driven engine: particle gid " << gid_[i] << " has a non-finite position or velocity at t = " << now_
-      << " (after " << counters_.collisions() << " collisions); check the initial state and the collision rule";
-    throw NumericalError(m.str());
+  check_finite(i);
+  Event best;
+  best.time = never;
+  predict_walls(i, best);
+  for_each_neighbor_cell(info_[i].cell, -1, 0, [&](int cell, const Vec3& shift) { predict_in_cell(i, cell, shift, best); });
+  best.time += now_;
+  interaction_[i] = best;
+  schedule(i);
+}
+
+// After a cell crossing the trajectory is unchanged: the best interaction found before still
+// stands (unless its partner has collided since), and only the layer of cells that came into
+// reach can hold an earlier one.
+void HardSphereSystem::predict_after_crossing(int i, int axis, int dir) {
+  const Event& known = interaction_[i];
+  if (known.kind == EventKind::Sphere && info_[known.partner].collisions != known.partner_collisions) {
+    predict(i);
+    return;
   }
+  Event best = known;
+  best.time -= now_;
+  for_each_neighbor_cell(info_[i].cell, axis, dir, [&](int cell, const Vec3& shift) { predict_in_cell(i, cell, shift, best); });
+  best.time += now_;
+  interaction_[i] = best;
+  schedule(i);
+}
+
+// The particle's next event: its best interaction or leaving its cell, whichever comes first.
+void HardSphereSystem::schedule(int i) {
   Event best;
   best.time = never;
   predict_cell_exit(i, best);
-  predict_walls(i, best);
-  predict_partners(i, best);
-  best.time = best.time == never ? EventQueue::never_time() : now_ + best.time;
+  best.time += now_;
+  if (interaction_[i].time <= best.time) best = interaction_[i];
+  if (!(best.time < EventQueue::never_time())) best.time = EventQueue::never_time();
   queue_.set(i, best);
 }
 
 // Times in the predict_* functions are relative to now_; each lowers best.time when it can.
 void HardSphereSystem::predict_cell_exit(int i, Event& best) const {
   const Sphere& s = s_[i];
-  int c = s.cell;
+  int c = info_[i].cell;
   for (int d = 0; d < 3; ++d) {
     const int cd = c % nc_[d];
     c /= nc_[d];
@@ -172,15 +210,17 @@ void HardSphereSystem::predict_walls(int i, Event& best) const {
 }
 
 template <class Visit>
-void HardSphereSystem::for_each_neighbor_cell(int cell, Visit&& visit) const {
+void HardSphereSystem::for_each_neighbor_cell(int cell, int axis, int dir, Visit&& visit) const {
   const int c[3] = {cell % nc_[0], (cell / nc_[0]) % nc_[1], cell / (nc_[0] * nc_[1])};
+  int lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+  if (axis >= 0) lo[axis] = hi[axis] = dir;
   int k[3];
   double shift[3];  // what to add to a position in that cell to see it from this one (periodic images)
-  for (int dz = -1; dz <= 1; ++dz) {
+  for (int dz = lo[2]; dz <= hi[2]; ++dz) {
     if (!axis_neighbor(c, 2, dz, k, shift)) continue;
-    for (int dy = -1; dy <= 1; ++dy) {
+    for (int dy = lo[1]; dy <= hi[1]; ++dy) {
       axis_neighbor(c, 1, dy, k, shift);
-      for (int dx = -1; dx <= 1; ++dx) {
+      for (int dx = lo[0]; dx <= hi[0]; ++dx) {
         axis_neighbor(c, 0, dx, k, shift);
         visit(k[0] + nc_[0] * (k[1] + nc_[1] * k[2]), Vec3{shift[0], shift[1], shift[2]});
       }
@@ -198,45 +238,43 @@ bool HardSphereSystem::axis_neighbor(const int* c, int d, int step, int* k, doub
   return true;
 }
 
-void HardSphereSystem::predict_partners(int i, Event& best) const {
+void HardSphereSystem::predict_in_cell(int i, int cell, const Vec3& shift, Event& best) const {
   const Sphere& s = s_[i];
-  const Vec3 half_g = 0.5 * setup_.gravity;
-  for_each_neighbor_cell(s.cell, [&](int cell, const Vec3& shift) {
-    const Vec3 origin = s.x - shift;
-    for (int j = head_[cell]; j >= 0; j = next_[j]) {
-      if (j == i) continue;
-      const Sphere& o = s_[j];
-      const double sigma = s.radius + o.radius;
-      double t;
-      if (!o.frozen) {
-        // Both fall alike: the relative flight is a straight line.
-        const double dt = now_ - o.t;
-        const Vec3 r = o.x + dt * (o.v + dt * half_g) - origin;
-        const Vec3 v = o.v + (2 * dt) * half_g - s.v;
-        const double b = dot(r, v);
-        if (b >= 0) continue;
-        t = first_falling_zero_quadratic(norm2(r) - sigma * sigma, 2 * b, norm2(v));
-      } else {
-        // A falling sphere against a fixed one: |d0 + d1 t + d2 t^2|^2 - sigma^2, a quartic.
-        const Vec3 d0 = origin - o.x, d1 = s.v, d2 = half_g;
-        Polynomial f;
-        f.deg = 4;
-        f.c[0] = norm2(d0) - sigma * sigma;
-        f.c[1] = 2 * dot(d0, d1);
-        f.c[2] = norm2(d1) + 2 * dot(d0, d2);
-        f.c[3] = 2 * dot(d1, d2);
-        f.c[4] = norm2(d2);
-        t = first_falling_zero(f, 0, best.time);
-      }
-      if (t < best.time) {
-        best = Event{};
-        best.time = t;
-        best.kind = o.frozen ? EventKind::Obstacle : EventKind::Sphere;
-        best.partner = j;
-        best.partner_collisions = o.collisions;
-      }
-    }
-  });
+  const Vec3 half_g = 0.5 * setup_.gravity, origin = s.x - shift;
+  auto found = [&](double t, EventKind kind, int j) {
+    best = Event{};
+    best.time = t;
+    best.kind = kind;
+    best.partner = j;
+    best.partner_collisions = info_[j].collisions;
+  };
+  // Flowing neighbours fall alike: the relative flight is a straight line.
+  for (int j = head_[cell]; j >= 0; j = next_[j]) {
+    if (j == i) continue;
+    const Sphere& o = s_[j];
+    const double dt = now_ - o.t, sigma = s.radius + o.radius;
+    const Vec3 r = o.x + dt * (o.v + dt * half_g) - origin;
+    const Vec3 v = o.v + (2 * dt) * half_g - s.v;
+    const double b = dot(r, v);
+    if (b >= 0) continue;
+    const double t = first_falling_zero_quadratic(norm2(r) - sigma * sigma, 2 * b, norm2(v));
+    if (t < best.time) found(t, EventKind::Sphere, j);
+  }
+  // A falling sphere against a fixed one: |d0 + d1 t + d2 t^2|^2 - sigma^2, a quartic.
+  for (int j = obstacle_head_[cell]; j >= 0; j = next_[j]) {
+    const Sphere& o = s_[j];
+    const double sigma = s.radius + o.radius;
+    const Vec3 d0 = origin - o.x, d1 = s.v, d2 = half_g;
+    Polynomial f;
+    f.deg = 4;
+    f.c[0] = norm2(d0) - sigma * sigma;
+    f.c[1] = 2 * dot(d0, d1);
+    f.c[2] = norm2(d1) + 2 * dot(d0, d2);
+    f.c[3] = 2 * dot(d1, d2);
+    f.c[4] = norm2(d2);
+    const double t = first_falling_zero(f, 0, best.time);
+    if (t < best.time) found(t, EventKind::Obstacle, j);
+  }
 }
 
 void HardSphereSystem::run_until(double t_end) {
@@ -255,6 +293,7 @@ void HardSphereSystem::run_until(double t_end) {
       throw NumericalError(m.str());
     }
     process(i, e);
+    if (++events_since_sort_ > 4 * long(s_.size())) sort_by_cell();
   }
   now_ = t_end;
   for (int i = 0; i < size(); ++i) advance(i);
@@ -263,7 +302,7 @@ void HardSphereSystem::run_until(double t_end) {
 void HardSphereSystem::process(int i, const Event& e) {
   switch (e.kind) {
     case EventKind::Sphere:
-      if (s_[e.partner].collisions != e.partner_collisions) {  // the partner moved on: re-predict
+      if (info_[e.partner].collisions != e.partner_collisions) {  // the partner moved on: re-predict
         ++counters_.repredicted;
         predict(i);
         return;
@@ -280,7 +319,7 @@ void HardSphereSystem::process(int i, const Event& e) {
 void HardSphereSystem::cross_cell(int i, const Event& e) {
   advance(i);
   ++counters_.cell;
-  int coord[3], c = s_[i].cell;
+  int coord[3], c = info_[i].cell;
   for (int d = 0; d < 3; ++d) { coord[d] = c % nc_[d]; c /= nc_[d]; }
   int& k = coord[e.axis];
   k += e.dir;
@@ -292,7 +331,7 @@ void HardSphereSystem::cross_cell(int i, const Event& e) {
   }
   remove(i);
   insert(i, coord[0] + nc_[0] * (coord[1] + nc_[1] * coord[2]));
-  predict(i);
+  predict_after_crossing(i, e.axis, e.dir);
 }
 
 namespace {
@@ -307,19 +346,20 @@ void HardSphereSystem::collide_pair(int i, int j, bool obstacle) {
   advance(i);
   advance(j);
   Sphere &a = s_[i], &b = s_[j];
+  SphereInfo &ai = info_[i], &bi = info_[j];
   const Vec3 r = separation(a.x, b.x);
   const Vec3 n = (1.0 / std::sqrt(norm2(r))) * r;
   const double tc = setup_.rule.t_c;
-  const bool elastic = tc > 0 && (now_ - a.last_collision < tc || (!obstacle && now_ - b.last_collision < tc));
-  CollisionBody ba = body(a.v, omega_[i], a.inv_mass, a.radius), bb = body(b.v, omega_[j], b.inv_mass, b.radius);
+  const bool elastic = tc > 0 && (now_ - ai.last_collision < tc || (!obstacle && now_ - bi.last_collision < tc));
+  CollisionBody ba = body(a.v, omega_[i], ai.inv_mass, a.radius), bb = body(b.v, omega_[j], bi.inv_mass, b.radius);
   const CollisionOutcome out = collide(ba, bb, n, setup_.rule, elastic);
   a.v = ba.v; omega_[i] = ba.omega;
-  a.last_collision = now_;
-  ++a.collisions;
+  ai.last_collision = now_;
+  ++ai.collisions;
   if (!obstacle) {
     b.v = bb.v; omega_[j] = bb.omega;
-    b.last_collision = now_;
-    ++b.collisions;
+    bi.last_collision = now_;
+    ++bi.collisions;
   }
   ++(obstacle ? counters_.obstacle : counters_.sphere);
   if (elastic) ++counters_.elastic_tc;
@@ -331,14 +371,15 @@ void HardSphereSystem::collide_pair(int i, int j, bool obstacle) {
 void HardSphereSystem::collide_wall(int i, int w) {
   advance(i);
   Sphere& a = s_[i];
+  SphereInfo& ai = info_[i];
   const Vec3 n = -setup_.walls[w].normal;
   const double tc = setup_.rule.t_c;
-  const bool elastic = tc > 0 && now_ - a.last_collision < tc;
-  CollisionBody ba = body(a.v, omega_[i], a.inv_mass, a.radius), wall;
+  const bool elastic = tc > 0 && now_ - ai.last_collision < tc;
+  CollisionBody ba = body(a.v, omega_[i], ai.inv_mass, a.radius), wall;
   const CollisionOutcome out = collide(ba, wall, n, setup_.rule, elastic);
   a.v = ba.v; omega_[i] = ba.omega;
-  a.last_collision = now_;
-  ++a.collisions;
+  ai.last_collision = now_;
+  ++ai.collisions;
   ++counters_.wall;
   if (elastic) ++counters_.elastic_tc;
   account(i, -1, a.radius * n, out);
@@ -350,15 +391,16 @@ void HardSphereSystem::account(int a, int b, const Vec3& r, const CollisionOutco
   const double rr[3] = {r.x, r.y, r.z}, jj[3] = {out.impulse.x, out.impulse.y, out.impulse.z};
   for (int p = 0; p < 3; ++p)
     for (int q = 0; q < 3; ++q) virial_[3 * p + q] -= rr[p] * jj[q];
-  if (records_) records_->push_back(CollisionRecord{a, b, out.impulse});
+  if (records_) records_->push_back(CollisionRecord{gid_[a], b >= 0 ? gid_[b] : -1, out.impulse});
 }
 
 void HardSphereSystem::check_overlaps(double tolerance) const {
   for (int i = 0; i < size(); ++i) {
-    if (s_[i].frozen) continue;
-    for_each_neighbor_cell(s_[i].cell, [&](int cell, const Vec3& shift) {
-      for (int j = head_[cell]; j >= 0; j = next_[j]) {
-        if (j == i || (!s_[j].frozen && j < i)) continue;
+    if (info_[i].frozen) continue;
+    for_each_neighbor_cell(info_[i].cell, -1, 0, [&](int cell, const Vec3& shift) {
+      for (int list = 0; list < 2; ++list)
+      for (int j = (list ? obstacle_head_ : head_)[cell]; j >= 0; j = next_[j]) {
+        if (j == i || (list == 0 && j < i)) continue;
         const double diameter = 2 * std::min(s_[i].radius, s_[j].radius);
         const double gap = std::sqrt(norm2(s_[j].x + shift - s_[i].x)) - s_[i].radius - s_[j].radius;
         if (gap >= -tolerance * diameter) continue;
@@ -374,39 +416,71 @@ void HardSphereSystem::check_overlaps(double tolerance) const {
 
 void HardSphereSystem::copy_to(HostParticles& p) const {
   for (int i = 0; i < size(); ++i) {
+    const int r = row_[i];
     const Vec3 x = position_at(i, now_), v = velocity_at(i, now_);
-    p.x(i, 0) = x.x; p.x(i, 1) = x.y; p.x(i, 2) = x.z;
-    p.v(i, 0) = v.x; p.v(i, 1) = v.y; p.v(i, 2) = v.z;
-    p.omega(i, 0) = omega_[i].x; p.omega(i, 1) = omega_[i].y; p.omega(i, 2) = omega_[i].z;
-    p.image(i, 0) = image_[i][0];
-    p.image(i, 1) = image_[i][1];
+    p.x(r, 0) = x.x; p.x(r, 1) = x.y; p.x(r, 2) = x.z;
+    p.v(r, 0) = v.x; p.v(r, 1) = v.y; p.v(r, 2) = v.z;
+    p.omega(r, 0) = omega_[i].x; p.omega(r, 1) = omega_[i].y; p.omega(r, 2) = omega_[i].z;
+    p.image(r, 0) = image_[i][0];
+    p.image(r, 1) = image_[i][1];
   }
 }
 
-Vec3 HardSphereSystem::unwrapped(int i) const {
+Vec3 HardSphereSystem::position_of(int i) const {
   Vec3 x = position_at(i, now_);
   for (int d = 0; d < 3; ++d) component(x, d) += image_[i][d] * period_[d];
   return x;
 }
 
+std::vector<Vec3> HardSphereSystem::unwrapped() const {
+  std::vector<Vec3> out(s_.size());
+  for (int i = 0; i < size(); ++i) out[row_[i]] = position_of(i);
+  return out;
+}
+
+// Renumbers the particles in cell order, so that the neighbours a prediction visits lie close in
+// memory (the gas mixes, so this is redone every few events per particle).
+void HardSphereSystem::sort_by_cell() {
+  events_since_sort_ = 0;
+  const int n = size();
+  std::vector<int> old_of_new, new_of_old(n);
+  old_of_new.reserve(n);
+  for (const auto* heads : {&head_, &obstacle_head_})
+    for (int first : *heads)
+      for (int j = first; j >= 0; j = next_[j]) old_of_new.push_back(j);
+  for (int k = 0; k < n; ++k) new_of_old[old_of_new[k]] = k;
+  auto permute = [&](auto& v) {
+    auto moved = v;
+    for (int k = 0; k < n; ++k) moved[k] = v[old_of_new[k]];
+    v.swap(moved);
+  };
+  permute(s_); permute(info_); permute(omega_); permute(image_); permute(gid_); permute(mass_); permute(row_); permute(interaction_);
+  for (Event& e : interaction_)
+    if (e.partner >= 0) e.partner = new_of_old[e.partner];
+  queue_.permute(old_of_new, new_of_old);
+  std::fill(head_.begin(), head_.end(), -1);
+  std::fill(obstacle_head_.begin(), obstacle_head_.end(), -1);
+  for (int k = n - 1; k >= 0; --k) insert(k, info_[k].cell);
+}
+
 double HardSphereSystem::rotational_energy() const {
   double e = 0;
   for (int i = 0; i < size(); ++i)
-    if (!s_[i].frozen) e += 0.5 * 0.4 * mass_[i] * s_[i].radius * s_[i].radius * norm2(omega_[i]);
+    if (!info_[i].frozen) e += 0.5 * 0.4 * mass_[i] * s_[i].radius * s_[i].radius * norm2(omega_[i]);
   return e;
 }
 
 double HardSphereSystem::kinetic_energy() const {
   double e = 0;
   for (int i = 0; i < size(); ++i)
-    if (!s_[i].frozen) e += 0.5 * mass_[i] * norm2(velocity_at(i, now_));
+    if (!info_[i].frozen) e += 0.5 * mass_[i] * norm2(velocity_at(i, now_));
   return e + rotational_energy();
 }
 
 double HardSphereSystem::potential_energy() const {
   double e = 0;
   for (int i = 0; i < size(); ++i)
-    if (!s_[i].frozen) e -= mass_[i] * dot(setup_.gravity, unwrapped(i));
+    if (!info_[i].frozen) e -= mass_[i] * dot(setup_.gravity, position_of(i));
   return e;
 }
 
@@ -414,7 +488,7 @@ void HardSphereSystem::set_gravity(const Vec3& g) {
   for (int i = 0; i < size(); ++i) advance(i);
   setup_.gravity = g;
   for (int i = 0; i < size(); ++i)
-    if (!s_[i].frozen) predict(i);
+    if (!info_[i].frozen) predict(i);
 }
 
 }  // namespace repose

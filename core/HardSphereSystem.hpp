@@ -30,9 +30,10 @@ struct HardSphereSetup {
   std::vector<PlaneWall> walls;  // point and normal; every collision uses `rule`
 };
 
-// One collision, for the analysis stage: the particles (b = -1 for a wall) and the impulse on a.
+// One collision, for the analysis stage: the particles' global ids (b = -1 for a wall) and the
+// impulse on a.
 struct CollisionRecord {
-  int a = -1, b = -1;
+  std::int64_t a = -1, b = -1;
   Vec3 impulse;
 };
 
@@ -51,13 +52,15 @@ class HardSphereSystem {
   void run_until(double t);
   double time() const { return now_; }
 
-  // The state at time(): positions wrapped into the box, image counts, velocities, spins.
+  // The state at time(), in the rows of the particles given to the constructor: positions wrapped
+  // into the box, image counts, velocities, spins.
   void copy_to(HostParticles& p) const;
 
   double kinetic_energy() const;           // translational + rotational, flowing spheres
   double rotational_energy() const;
   double potential_energy() const;         // -m g . x (unwrapped), flowing spheres
-  Vec3 unwrapped(int i) const;              // position at time() plus the periodic images (z too)
+  // Positions at time() plus the periodic images (z too), in the constructor's row order.
+  std::vector<Vec3> unwrapped() const;
   double dissipated() const { return dissipated_; }
   const HardSphereCounters& counters() const { return counters_; }
   // Sum over collisions of -r_ab (x) J_a (the collisional part of the virial, tensor), since the start.
@@ -69,10 +72,14 @@ class HardSphereSystem {
   const HardSphereSetup& setup() const { return setup_; }
 
  private:
-  struct Sphere {
+  // What a prediction reads of every neighbour, in one cache line; the rest lives in SphereInfo.
+  struct alignas(64) Sphere {
     Vec3 x, v;  // at time t
     double t = 0;
-    double radius = 0, inv_mass = 0;
+    double radius = 0;
+  };
+  struct SphereInfo {
+    double inv_mass = 0;
     double last_collision = -1e300;
     std::uint32_t collisions = 0;
     int cell = 0;
@@ -80,11 +87,16 @@ class HardSphereSystem {
   };
   HardSphereSetup setup_;
   std::vector<Sphere> s_;
+  std::vector<SphereInfo> info_;
   std::vector<Vec3> omega_;
   std::vector<std::array<int, 3>> image_;
   std::vector<std::int64_t> gid_;
   std::vector<double> mass_;
-  std::vector<int> head_, next_, prev_;
+  std::vector<int> row_;           // the particle's row in the constructor's input
+  std::vector<Event> interaction_;  // the best collision found at the last full prediction
+  // Cell lists, one for flowing spheres and one for frozen ones (obstacles): next_ and prev_ link
+  // either kind.
+  std::vector<int> head_, obstacle_head_, next_, prev_;
   int nc_[3] = {1, 1, 1};
   double cell_lo_[3] = {0, 0, 0}, cell_len_[3] = {1, 1, 1};
   bool periodic_[3] = {true, true, false};
@@ -93,6 +105,7 @@ class HardSphereSystem {
   double now_ = 0, dissipated_ = 0;
   double virial_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   HardSphereCounters counters_;
+  long events_since_sort_ = 0;
   std::vector<CollisionRecord>* records_ = nullptr;
 
   void build_cells(double reach);
@@ -103,14 +116,19 @@ class HardSphereSystem {
   Vec3 position_at(int i, double t) const;
   Vec3 velocity_at(int i, double t) const;
   Vec3 separation(const Vec3& from, const Vec3& to) const;  // minimum image
+  Vec3 position_of(int i) const;  // at time(), unwrapped
+  void check_finite(int i) const;
   void predict(int i);
+  void predict_after_crossing(int i, int axis, int dir);
+  void schedule(int i);
   void predict_cell_exit(int i, Event& best) const;
   void predict_walls(int i, Event& best) const;
-  void predict_partners(int i, Event& best) const;
-  // visit(cell, shift) for the 27 cells around `cell` (fewer at an open z end); shift: the
-  // periodic image offset to add to positions in that cell.
+  void predict_in_cell(int i, int cell, const Vec3& shift, Event& best) const;
+  // visit(cell, shift) for the 27 cells around `cell` (fewer at an open z end), or with axis >= 0
+  // only the 9 of them at offset dir along axis; shift: the periodic image offset to add to
+  // positions in that cell.
   template <class Visit>
-  void for_each_neighbor_cell(int cell, Visit&& visit) const;
+  void for_each_neighbor_cell(int cell, int axis, int dir, Visit&& visit) const;
   bool axis_neighbor(const int* c, int d, int step, int* k, double* shift) const;
   void process(int i, const Event& e);
   void cross_cell(int i, const Event& e);
@@ -118,6 +136,7 @@ class HardSphereSystem {
   void collide_wall(int i, int w);
   void account(int a, int b, const Vec3& r, const CollisionOutcome& out);
   void check_overlaps(double tolerance) const;
+  void sort_by_cell();
 };
 
 }  // namespace repose

@@ -206,7 +206,7 @@ TEST(EventDriven, PeriodicFlightCrossesFacesAndKeepsTheUnwrappedPosition) {
   s.periodic_z = true;
   HardSphereSystem sys(s, spheres({{1, 2, 3, 3.7, -2.3, 1.9}}));
   sys.run_until(31.0);
-  const Vec3 x = sys.unwrapped(0);
+  const Vec3 x = sys.unwrapped()[0];
   EXPECT_NEAR(x.x, 1 + 3.7 * 31, 1e-10);
   EXPECT_NEAR(x.y, 2 - 2.3 * 31, 1e-10);
   EXPECT_NEAR(x.z, 3 + 1.9 * 31, 1e-10);
@@ -313,31 +313,38 @@ TEST_P(CarnahanStarling, CollisionalPressureAgreesWithinOnePercent) {
 
 INSTANTIATE_TEST_SUITE_P(Phi, CarnahanStarling, ::testing::Values(0.1, 0.2, 0.3));
 
+// Three independent gases of 2048 spheres, their temperatures averaged (the fluctuations of one
+// are about 1%), compared with Haff's law until T has fallen to a quarter (t = t0): later the
+// shear modes of this box grow (the start of clustering), and the kinetic energy they carry
+// makes the measured T rise above the homogeneous law.
 TEST(EventDriven, HomogeneousCoolingFollowsHaffsLawWithTheSonineCorrection) {
-  const double e = 0.9, phi = 0.1;
-  GasSpec spec;
-  spec.cells = 8;
-  spec.phi = phi;
-  spec.seed = 11;
-  const Gas gas = build_gas(spec);
-  HardSphereSystem sys(periodic_gas_setup(gas, e), gas.particles);
-  // Let the velocity distribution settle into the cooling state (a few collisions per particle),
-  // then predict from there.
-  const double t_start = 2.0;
-  sys.run_until(t_start);
-  const double T0 = temperature(sys);
-  const double g0 = (1 - phi / 2) / std::pow(1 - phi, 3);
-  const double a2 = 16 * (1 - e) * (1 - 2 * e * e) / (81 - 17 * e + 30 * e * e * (1 - e));
-  const double t0 = std::sqrt(pi) / (4 * phi * g0 * (1 - e * e) * std::sqrt(T0)) / (1 + 3 * a2 / 16);
-  double worst = 0;
-  for (double t = t_start; ; t += 2.0) {
-    sys.run_until(t);
-    const double haff = T0 / std::pow(1 + (t - t_start) / t0, 2), T = temperature(sys);
-    worst = std::max(worst, std::fabs(T / haff - 1));
-    if (haff < 0.15 * T0) break;  // before clustering sets in at this size
+  const double e = 0.9, phi = 0.1, t_start = 2.0, step = 2.0;
+  const int seeds = 3, points = 9;
+  std::vector<double> T(points + 1, 0.0);
+  double t0 = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    GasSpec spec;
+    spec.cells = 8;
+    spec.phi = phi;
+    spec.seed = seed;
+    const Gas gas = build_gas(spec);
+    HardSphereSystem sys(periodic_gas_setup(gas, e), gas.particles);
+    // Let the velocity distribution settle into the cooling state (a few collisions per
+    // particle), then predict from there.
+    sys.run_until(t_start);
+    const double T0 = temperature(sys);
+    const double g0 = (1 - phi / 2) / std::pow(1 - phi, 3);
+    const double a2 = 16 * (1 - e) * (1 - 2 * e * e) / (81 - 17 * e + 30 * e * e * (1 - e));
+    t0 = std::sqrt(pi) / (4 * phi * g0 * (1 - e * e) * std::sqrt(T0)) / (1 + 3 * a2 / 16);
+    ASSERT_GT(t0, points * step);  // the comparison stops before t0
+    for (int k = 0; k <= points; ++k) {
+      const double t = k * step;
+      sys.run_until(t_start + t);
+      T[k] += temperature(sys) / (T0 / std::pow(1 + t / t0, 2)) / seeds;
+    }
+    EXPECT_NEAR(sys.dissipated() + sys.kinetic_energy(), 1.5 * gas.particles.n, 1e-9 * gas.particles.n);
   }
-  EXPECT_LT(worst, 0.02);
-  EXPECT_NEAR(sys.dissipated() + sys.kinetic_energy(), 1.5 * gas.particles.n, 1e-9 * gas.particles.n);
+  for (int k = 0; k <= points; ++k) EXPECT_NEAR(T[k], 1.0, 0.02) << "t - t_start = " << k * step << " (t0 = " << t0 << ")";
 }
 
 }  // namespace repose::test
