@@ -15,43 +15,41 @@ double component(const Vec3& a, int d) { return d == 0 ? a.x : (d == 1 ? a.y : a
 double& component(Vec3& a, int d) { return d == 0 ? a.x : (d == 1 ? a.y : a.z); }
 }  // namespace
 
-HardSphereSystem::HardSphereSystem(const HardSphereSetup& setup, const HostParticles& p, double overlap_tolerance)
-    : setup_(setup) {
+HardSphereSystem::HardSphereSystem(const HardSphereSetup& setup, const HostParticles& p, double time,
+                                   double overlap_tolerance, const HardSphereGrid* grid)
+    : setup_(setup), now_(time) {
   const int n = p.n;
   s_.resize(n);
   info_.resize(n);
   omega_.resize(n);
   image_.resize(n);
-  gid_.resize(n);
   double rmax = 0;
   for (int i = 0; i < n; ++i) {
     Sphere& s = s_[i];
     SphereInfo& info = info_[i];
     s.x = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
     s.v = {p.v(i, 0), p.v(i, 1), p.v(i, 2)};
+    s.t = time;
     s.radius = p.radius(i);
     info.frozen = p.flag(i) == Frozen;
     info.inv_mass = info.frozen ? 0.0 : 1.0 / p.mass(i);
     if (info.frozen) s.v = {0, 0, 0};
     omega_[i] = info.frozen ? Vec3{0, 0, 0} : Vec3{p.omega(i, 0), p.omega(i, 1), p.omega(i, 2)};
     image_[i] = {p.image(i, 0), p.image(i, 1), 0};
-    gid_[i] = p.gid(i);
+    gid_.push_back(p.gid(i));
     mass_.push_back(p.mass(i));
     row_.push_back(i);
     rmax = std::max(rmax, s.radius);
   }
   periodic_[2] = setup.periodic_z;
   for (int d = 0; d < 3; ++d) period_[d] = setup.box.length(d);
-  build_cells(2.0 * rmax);
-  check_overlaps(overlap_tolerance);
-  interaction_.assign(n, Event{});
-  queue_.reset(n);
-  sort_by_cell();
-  for (int i = 0; i < n; ++i)
-    if (!info_[i].frozen) predict(i);
+  build_grid(2.0 * rmax, grid);
+  next_.assign(n, -1);
+  prev_.assign(n, -1);
+  rebuild(overlap_tolerance);
 }
 
-void HardSphereSystem::build_cells(double reach) {
+void HardSphereSystem::build_grid(double reach, const HardSphereGrid* given) {
   for (int d = 0; d < 3; ++d) {
     if (periodic_[d]) {
       nc_[d] = int(std::floor(period_[d] / reach));
@@ -67,22 +65,48 @@ void HardSphereSystem::build_cells(double reach) {
     }
     // Open in z: a grid over the particles' extent with head room; the top and bottom layers
     // reach to infinity, so a sphere above the grid is still found by its neighbours.
+    cell_len_[d] = reach;
+    if (given && given->z_cells > 0) {
+      cell_lo_[d] = given->z_lo;
+      nc_[d] = given->z_cells;
+      continue;
+    }
     double lo = 1e300, hi = -1e300;
     for (const Sphere& s : s_) { lo = std::min(lo, s.x.z); hi = std::max(hi, s.x.z); }
     if (s_.empty()) lo = hi = 0;
     const double top = hi + std::max(10 * reach, 0.5 * (hi - lo));
-    cell_len_[d] = reach;
     cell_lo_[d] = lo - reach;
     nc_[d] = std::max(3, int(std::ceil((top - cell_lo_[d]) / reach)));
   }
   head_.assign(std::size_t(nc_[0]) * nc_[1] * nc_[2], -1);
   obstacle_head_ = head_;
-  next_.assign(s_.size(), -1);
-  prev_.assign(s_.size(), -1);
-  for (int i = 0; i < size(); ++i) {
-    const int c = cell_coord(i, 0) + nc_[0] * (cell_coord(i, 1) + nc_[1] * cell_coord(i, 2));
-    insert(i, c);
+}
+
+HardSphereGrid HardSphereSystem::grid() const {
+  return periodic_[2] ? HardSphereGrid{} : HardSphereGrid{cell_lo_[2], nc_[2]};
+}
+
+// Every particle brought to now, put in the cell its position lies in, numbered in (cell, input
+// row) order, and every event predicted afresh: the state depends on the particles alone, which
+// is why a run continued from a checkpoint (rebuilt the same way) goes on bit for bit.
+void HardSphereSystem::rebuild(double overlap_tolerance) {
+  const int n = size();
+  std::vector<std::pair<long, int>> key(n);
+  for (int i = 0; i < n; ++i) {
+    advance(i);
+    key[i] = {cell_coord(i, 0) + nc_[0] * (cell_coord(i, 1) + long(nc_[1]) * cell_coord(i, 2)), row_[i]};
   }
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  for (int i = 0; i < n; ++i) info_[i].cell = int(key[i].first);
+  renumber(order);
+  if (overlap_tolerance >= 0) check_overlaps(overlap_tolerance);
+  interaction_.assign(n, Event{});
+  queue_.reset(n);
+  events_since_sort_ = 0;
+  for (int i = 0; i < n; ++i)
+    if (!info_[i].frozen) predict(i);
 }
 
 int HardSphereSystem::cell_coord(int i, int d) const {
@@ -296,7 +320,7 @@ void HardSphereSystem::run_until(double t_end) {
     if (++events_since_sort_ > 4 * long(s_.size())) sort_by_cell();
   }
   now_ = t_end;
-  for (int i = 0; i < size(); ++i) advance(i);
+  rebuild();
 }
 
 void HardSphereSystem::process(int i, const Event& e) {
@@ -387,7 +411,13 @@ void HardSphereSystem::collide_wall(int i, int w) {
 }
 
 void HardSphereSystem::account(int a, int b, const Vec3& r, const CollisionOutcome& out) {
-  dissipated_ += out.dissipated;
+  // The loss is shared equally by two flowing partners; an obstacle or a wall leaves it all to a.
+  const double share = b >= 0 && !info_[b].frozen ? 0.5 : 1.0;
+  for (int p : {a, b}) {
+    if (p < 0 || info_[p].frozen) continue;
+    info_[p].dissipated[0] += share * out.dissipated_normal;
+    info_[p].dissipated[1] += share * out.dissipated_tangential;
+  }
   const double rr[3] = {r.x, r.y, r.z}, jj[3] = {out.impulse.x, out.impulse.y, out.impulse.z};
   for (int p = 0; p < 3; ++p)
     for (int q = 0; q < 3; ++q) virial_[3 * p + q] -= rr[p] * jj[q];
@@ -442,25 +472,61 @@ std::vector<Vec3> HardSphereSystem::unwrapped() const {
 // memory (the gas mixes, so this is redone every few events per particle).
 void HardSphereSystem::sort_by_cell() {
   events_since_sort_ = 0;
-  const int n = size();
-  std::vector<int> old_of_new, new_of_old(n);
-  old_of_new.reserve(n);
+  std::vector<int> old_of_new;
+  old_of_new.reserve(s_.size());
   for (const auto* heads : {&head_, &obstacle_head_})
     for (int first : *heads)
       for (int j = first; j >= 0; j = next_[j]) old_of_new.push_back(j);
+  renumber(old_of_new);
+}
+
+// Particle k becomes old particle old_of_new[k], everywhere; the cell lists are relinked.
+void HardSphereSystem::renumber(const std::vector<int>& old_of_new) {
+  const int n = size();
+  std::vector<int> new_of_old(n);
   for (int k = 0; k < n; ++k) new_of_old[old_of_new[k]] = k;
   auto permute = [&](auto& v) {
+    if (v.empty()) return;
     auto moved = v;
     for (int k = 0; k < n; ++k) moved[k] = v[old_of_new[k]];
     v.swap(moved);
   };
-  permute(s_); permute(info_); permute(omega_); permute(image_); permute(gid_); permute(mass_); permute(row_); permute(interaction_);
+  permute(s_); permute(info_); permute(omega_); permute(image_); permute(gid_); permute(mass_); permute(row_);
+  permute(interaction_);
   for (Event& e : interaction_)
     if (e.partner >= 0) e.partner = new_of_old[e.partner];
-  queue_.permute(old_of_new, new_of_old);
+  if (!queue_.empty()) queue_.permute(old_of_new, new_of_old);
   std::fill(head_.begin(), head_.end(), -1);
   std::fill(obstacle_head_.begin(), obstacle_head_.end(), -1);
   for (int k = n - 1; k >= 0; --k) insert(k, info_[k].cell);
+}
+
+std::vector<double> HardSphereSystem::last_collisions() const {
+  std::vector<double> out(s_.size());
+  for (int i = 0; i < size(); ++i) out[row_[i]] = info_[i].last_collision;
+  return out;
+}
+
+void HardSphereSystem::set_last_collisions(const std::vector<double>& t) {
+  for (int i = 0; i < size(); ++i) info_[i].last_collision = t.at(row_[i]);
+}
+
+std::vector<double> HardSphereSystem::dissipation() const {
+  std::vector<double> out(2 * s_.size());
+  for (int i = 0; i < size(); ++i)
+    for (int k = 0; k < 2; ++k) out[2 * row_[i] + k] = info_[i].dissipated[k];
+  return out;
+}
+
+void HardSphereSystem::set_dissipation(const std::vector<double>& d) {
+  for (int i = 0; i < size(); ++i)
+    for (int k = 0; k < 2; ++k) info_[i].dissipated[k] = d.at(2 * row_[i] + k);
+}
+
+double HardSphereSystem::dissipated(int kind) const {
+  double sum = 0;
+  for (const SphereInfo& info : info_) sum += info.dissipated[kind];
+  return sum;
 }
 
 double HardSphereSystem::rotational_energy() const {
@@ -485,10 +551,9 @@ double HardSphereSystem::potential_energy() const {
 }
 
 void HardSphereSystem::set_gravity(const Vec3& g) {
-  for (int i = 0; i < size(); ++i) advance(i);
+  for (int i = 0; i < size(); ++i) advance(i);  // the flights so far under the old gravity
   setup_.gravity = g;
-  for (int i = 0; i < size(); ++i)
-    if (!info_[i].frozen) predict(i);
+  rebuild();
 }
 
 }  // namespace repose

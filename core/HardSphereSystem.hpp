@@ -37,6 +37,12 @@ struct CollisionRecord {
   Vec3 impulse;
 };
 
+// The cell grid along an open z (a checkpoint keeps it, so a continued run has the same cells).
+struct HardSphereGrid {
+  double z_lo = 0;
+  int z_cells = 0;  // 0: choose from the particles' extent
+};
+
 struct HardSphereCounters {
   long sphere = 0, obstacle = 0, wall = 0, cell = 0, repredicted = 0, elastic_tc = 0;
   long collisions() const { return sphere + obstacle + wall; }
@@ -44,9 +50,10 @@ struct HardSphereCounters {
 
 class HardSphereSystem {
  public:
-  // Throws NumericalError if two spheres overlap by more than `overlap_tolerance` of the smaller
-  // diameter (the cure: remove overlaps first, HardSphereSystem::separate_overlaps, or start soft).
-  HardSphereSystem(const HardSphereSetup& setup, const HostParticles& particles, double overlap_tolerance = 1e-9);
+  // Starts at `time`. Throws NumericalError if two spheres overlap by more than
+  // `overlap_tolerance` of the smaller diameter.
+  HardSphereSystem(const HardSphereSetup& setup, const HostParticles& particles, double time = 0,
+                   double overlap_tolerance = 1e-9, const HardSphereGrid* grid = nullptr);
 
   // Processes every event up to time t, then brings all particles to t.
   void run_until(double t);
@@ -61,13 +68,21 @@ class HardSphereSystem {
   double potential_energy() const;         // -m g . x (unwrapped), flowing spheres
   // Positions at time() plus the periodic images (z too), in the constructor's row order.
   std::vector<Vec3> unwrapped() const;
-  double dissipated() const { return dissipated_; }
+  double dissipated() const { return dissipated(0) + dissipated(1); }
+  double dissipated(int kind) const;  // 0: normal, 1: tangential (Walton)
   const HardSphereCounters& counters() const { return counters_; }
   // Sum over collisions of -r_ab (x) J_a (the collisional part of the virial, tensor), since the start.
   const double* virial() const { return virial_; }
   // Every collision from now on goes to `records` (nullptr: none).
   void record(std::vector<CollisionRecord>* records) { records_ = records; }
   void set_gravity(const Vec3& g);
+  // What a checkpoint needs besides the particles, in the constructor's row order: the time of
+  // each particle's last collision (the TC model), its share of the dissipation (n x 2), the grid.
+  std::vector<double> last_collisions() const;
+  void set_last_collisions(const std::vector<double>& t);
+  std::vector<double> dissipation() const;
+  void set_dissipation(const std::vector<double>& d);
+  HardSphereGrid grid() const;
   int size() const { return int(s_.size()); }
   const HardSphereSetup& setup() const { return setup_; }
 
@@ -81,6 +96,7 @@ class HardSphereSystem {
   struct SphereInfo {
     double inv_mass = 0;
     double last_collision = -1e300;
+    double dissipated[2] = {0, 0};
     std::uint32_t collisions = 0;
     int cell = 0;
     bool frozen = false;
@@ -102,13 +118,15 @@ class HardSphereSystem {
   bool periodic_[3] = {true, true, false};
   double period_[3] = {0, 0, 0};
   EventQueue queue_;
-  double now_ = 0, dissipated_ = 0;
+  double now_ = 0;
   double virial_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   HardSphereCounters counters_;
   long events_since_sort_ = 0;
   std::vector<CollisionRecord>* records_ = nullptr;
 
-  void build_cells(double reach);
+  void build_grid(double reach, const HardSphereGrid* given);
+  void rebuild(double overlap_tolerance = -1);
+  void renumber(const std::vector<int>& old_of_new);
   int cell_coord(int i, int axis) const;
   void insert(int i, int c);
   void remove(int i);

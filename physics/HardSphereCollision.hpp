@@ -31,11 +31,13 @@ struct CollisionBody {
   double inv_mass = 0, inv_inertia = 0, radius = 0;
 };
 
-// What a collision did: the impulse on a (b receives -J) and the kinetic energy it dissipated.
+// What a collision did: the impulse on a (b receives -J) and the kinetic energy it dissipated in
+// the normal and the tangential direction.
 struct CollisionOutcome {
   Vec3 impulse;
-  double dissipated = 0;
+  double dissipated_normal = 0, dissipated_tangential = 0;
   double e = 1, beta = -1;  // the coefficients that applied
+  double dissipated() const { return dissipated_normal + dissipated_tangential; }
 };
 
 // Applies the rule to a and b touching along the unit normal n (from a towards b); elastic = the
@@ -64,8 +66,8 @@ inline CollisionOutcome collide(CollisionBody& a, CollisionBody& b, const Vec3& 
   b.v -= b.inv_mass * out.impulse;
   a.omega += (a.radius * a.inv_inertia) * lever;
   b.omega += (b.radius * b.inv_inertia) * lever;
-  out.dissipated = 0.5 * (1.0 - out.e * out.e) * gn * gn / inv_mn +
-                   0.5 * (1.0 - out.beta * out.beta) * norm2(gt) / inv_mt;
+  out.dissipated_normal = 0.5 * (1.0 - out.e * out.e) * gn * gn / inv_mn;
+  out.dissipated_tangential = 0.5 * (1.0 - out.beta * out.beta) * norm2(gt) / inv_mt;
   return out;
 }
 

@@ -133,7 +133,7 @@ TEST(HardSphereCollision, ConservesMomentumAndDissipatesWhatTheRuleSays) {
     const Vec3 p1 = (1 / a.inv_mass) * a.v + (1 / b.inv_mass) * b.v;
     EXPECT_NEAR(std::sqrt(norm2(p1 - p0)), 0, 1e-14);
     EXPECT_NEAR(std::sqrt(norm2(angular(a, b) - angular(a0, b0))), 0, 1e-13);
-    EXPECT_NEAR(energy(a0, b0) - energy(a, b), out.dissipated, 1e-13);
+    EXPECT_NEAR(energy(a0, b0) - energy(a, b), out.dissipated(), 1e-13);
     EXPECT_NEAR(dot(a.v - b.v, n), -rule.e * gn0, 1e-13);
     // Walton: the tangential impulse is at most mu times the normal one, with equality when sliding.
     const double jn = std::fabs(dot(out.impulse, n)), jt = std::sqrt(norm2(out.impulse - dot(out.impulse, n) * n));
