@@ -79,11 +79,13 @@ void write_checkpoint(const std::string& path, const Checkpoint& c, const std::f
     out.write("/engine/wall_shear", s.wall_shear, {hsize_t(s.wall_shear.size())});
     out.write("/engine/history_pairs", s.history_pairs, {hsize_t(s.history_pairs.size() / 2), 2});
     out.write("/engine/history_shear", s.history_shear, {hsize_t(s.history_shear.size() / 3), 3});
+    out.write("/engine/last_collision", s.last_collision, {hsize_t(s.last_collision.size())});
+    out.write("/engine/grid", s.grid, {hsize_t(s.grid.size())});
     std::vector<double> rows;
     for (const auto& r : c.thermo) rows.insert(rows.end(), r.begin(), r.end());
     out.write("/thermo_rows", rows, {hsize_t(c.thermo.size()), hsize_t(c.thermo.empty() ? 0 : c.thermo[0].size())});
     out.write("/scene/box", std::vector<double>{c.box.lo[0], c.box.lo[1], c.box.lo[2], c.box.hi[0], c.box.hi[1], c.box.hi[2]}, {2, 3});
-    out.write("/scene/floor", std::vector<double>{c.has_floor ? 1.0 : 0.0, c.floor_z}, {2});
+    out.write("/scene/floor", std::vector<double>{c.has_floor ? 1.0 : 0.0, c.floor_z, c.has_ceiling ? 1.0 : 0.0, c.ceiling_z}, {4});
     if (extra) extra(out);
     out.attribute("/", "format", checkpoint_format);
     out.attribute("/", "config", c.config);
@@ -112,15 +114,19 @@ Checkpoint read_checkpoint(const std::string& path) {
   s.wall_shear = in.doubles("/engine/wall_shear");
   s.history_pairs = in.integers("/engine/history_pairs");
   s.history_shear = in.doubles("/engine/history_shear");
+  if (in.has("/engine/last_collision")) s.last_collision = in.doubles("/engine/last_collision");
+  if (in.has("/engine/grid")) s.grid = in.doubles("/engine/grid");
   const auto shape = in.shape("/thermo_rows");
   const auto rows = in.doubles("/thermo_rows");
   for (hsize_t r = 0; shape.size() == 2 && r < shape[0]; ++r)
     c.thermo.emplace_back(rows.begin() + r * shape[1], rows.begin() + (r + 1) * shape[1]);
   const auto box = in.doubles("/scene/box"), floor = in.doubles("/scene/floor");
-  if (box.size() != 6 || floor.size() != 2) throw std::runtime_error(path + ": /scene has the wrong shape");
+  if (box.size() != 6 || (floor.size() != 2 && floor.size() != 4)) throw std::runtime_error(path + ": /scene has the wrong shape");
   for (int d = 0; d < 3; ++d) { c.box.lo[d] = box[d]; c.box.hi[d] = box[3 + d]; }
   c.has_floor = floor[0] != 0;
   c.floor_z = floor[1];
+  c.has_ceiling = floor.size() == 4 && floor[2] != 0;  // (checkpoints before the gas scene had no lid)
+  c.ceiling_z = floor.size() == 4 ? floor[3] : 0.0;
   return c;
 }
 

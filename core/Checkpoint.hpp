@@ -20,6 +20,8 @@ struct Checkpoint {
   Box box;                                  // the scene's geometry: box and backstop floor
   bool has_floor = false;
   double floor_z = 0;
+  bool has_ceiling = false;
+  double ceiling_z = 0;
   std::string config;                       // the effective configuration (TOML) of the run
   std::vector<std::vector<double>> thermo;  // the /thermo rows written so far
 };

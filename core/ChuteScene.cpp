@@ -61,11 +61,21 @@ double base_radius(const ChuteSpec& spec) { return 0.5 * (spec.radius_min + spec
 }  // namespace
 
 std::vector<PlaneWall> Scene::walls(const ContactParams& params) const {
-  if (!has_floor) return {};
-  PlaneWall w;
-  w.point = {0, 0, floor_z};
-  w.params = params;
-  return {w};
+  std::vector<PlaneWall> out;
+  if (has_floor) {
+    PlaneWall w;
+    w.point = {0, 0, floor_z};
+    w.params = params;
+    out.push_back(w);
+  }
+  if (has_ceiling) {
+    PlaneWall w;
+    w.point = {0, 0, ceiling_z};
+    w.normal = {0, 0, -1};
+    w.params = params;
+    out.push_back(w);
+  }
+  return out;
 }
 
 Scene build_chute_base(const ChuteSpec& spec, const std::function<void(const std::string&)>& log) {

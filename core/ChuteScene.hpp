@@ -43,6 +43,8 @@ struct Scene {
   double base_top = 0;  // highest base centre
   bool has_floor = false;
   double floor_z = 0;   // height of the backstop wall, when has_floor
+  bool has_ceiling = false;
+  double ceiling_z = 0; // a flat lid facing down (a gas between two walls), when has_ceiling
 
   // The floor as a wall for an EngineSetup (none when !has_floor).
   std::vector<PlaneWall> walls(const ContactParams& params) const;

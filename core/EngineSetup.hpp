@@ -10,6 +10,7 @@
 #include "core/Box.hpp"
 #include "physics/ContactParams.hpp"
 #include "physics/Gravity.hpp"
+#include "physics/HardSphereCollision.hpp"
 #include "physics/PlaneWall.hpp"
 
 namespace repose {
@@ -22,7 +23,20 @@ struct ParallelSetup {
   std::array<int, 2> grid{0, 0};
 };
 
+// The event-driven engine's model (EngineSetup::engine = "event_driven", and the hard phase of
+// "hybrid"): the collision rule, periodicity in z (a homogeneous gas), and the window over which
+// collisions count as contacts for the analysis stage (z(t), P(f), the contact network): a pair
+// that collided in the last contact_window before a sample is a contact, its force the impulses
+// it exchanged in the window divided by the window.
+struct EventDrivenSetup {
+  HardSphereRule rule;
+  bool periodic_z = false;
+  double contact_window = 0.01;
+};
+
 struct EngineSetup {
+  std::string engine = "soft";  // "soft" (DEM), "event_driven" (hard spheres)
+  EventDrivenSetup event_driven;
   Box box;
   Gravity gravity{1.0, 24.0};
   std::string normal_model = "hooke";  // "hooke" or "hertz"

@@ -20,6 +20,9 @@ struct EngineState {
   // particle, gid of its partner) and the spring.
   std::vector<std::int64_t> history_pairs;
   std::vector<double> history_shear;
+  // Event-driven engine: each particle's last collision time (the TC model) and the cell grid
+  // along z ({z_lo, z_cells}); empty for the soft-sphere engine.
+  std::vector<double> last_collision, grid;
 };
 
 }  // namespace repose

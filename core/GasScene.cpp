@@ -29,6 +29,7 @@ Gas build_gas(const GasSpec& spec) {
           const int cell[3] = {x, y, z};
           for (int d = 0; d < 3; ++d) {
             p.x(i, d) = (cell[d] + b[d]) * a;
+            if (d == 2 && spec.walls) p.x(i, d) = 0.5 + p.x(i, d) * (length - 1.0) / length;
             p.v(i, d) = gauss(rng);
             mean[d] += p.v(i, d) / n;
           }

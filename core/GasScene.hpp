@@ -16,6 +16,9 @@ struct GasSpec {
   double phi = 0.1;      // volume fraction
   double temperature = 1.0;
   std::uint64_t seed = 1;
+  // Flat walls at z = 0 and z = L instead of periodicity in z (the soft-sphere engine is periodic
+  // in x and y only): the lattice is then squeezed in z to keep half a diameter from each wall.
+  bool walls = false;
 };
 
 struct Gas {

@@ -421,7 +421,10 @@ void HardSphereSystem::account(int a, int b, const Vec3& r, const CollisionOutco
   const double rr[3] = {r.x, r.y, r.z}, jj[3] = {out.impulse.x, out.impulse.y, out.impulse.z};
   for (int p = 0; p < 3; ++p)
     for (int q = 0; q < 3; ++q) virial_[3 * p + q] -= rr[p] * jj[q];
-  if (records_) records_->push_back(CollisionRecord{gid_[a], b >= 0 ? gid_[b] : -1, out.impulse});
+  if (records_) {
+    const bool sliding = setup_.rule.mu > 0 && out.beta < setup_.rule.beta0;
+    records_->push_back(CollisionRecord{gid_[a], b >= 0 ? gid_[b] : -1, out.impulse, sliding});
+  }
 }
 
 void HardSphereSystem::check_overlaps(double tolerance) const {

@@ -35,6 +35,7 @@ struct HardSphereSetup {
 struct CollisionRecord {
   std::int64_t a = -1, b = -1;
   Vec3 impulse;
+  bool sliding = false;  // Walton's Coulomb limit applied
 };
 
 // The cell grid along an open z (a checkpoint keeps it, so a continued run has the same cells).

@@ -4,6 +4,7 @@
 
 #include "core/BuildInfo.hpp"
 #include "core/ExecutionSpaces.hpp"
+#include "core/GasScene.hpp"
 #include "core/LammpsData.hpp"
 
 namespace repose {
@@ -14,6 +15,18 @@ Scene make_scene(const RunConfig& c, std::ostream& log) {
     s.has_floor = !std::isnan(c.floor_z);
     s.floor_z = c.floor_z;
     log << "scene: " << s.particles.n << " spheres (" << s.n_base << " frozen) from " << c.data_file << "\n";
+    return s;
+  }
+  if (c.scene_kind == "gas") {
+    Gas g = build_gas(c.gas);
+    Scene s;
+    s.box = g.box;
+    s.particles = g.particles;
+    s.has_floor = s.has_ceiling = c.gas.walls;
+    s.ceiling_z = g.box.hi[2];
+    log << "scene: a gas of " << s.particles.n << " spheres at phi = " << c.gas.phi << ", T = " << c.gas.temperature
+        << " in a cube of side " << g.box.length(0) << (c.gas.walls ? " between flat walls at z = 0 and z = L" : ", periodic in x, y and z")
+        << "\n";
     return s;
   }
   return build_chute(c.chute, [&](const std::string& m) { log << m << "\n"; });

@@ -64,11 +64,48 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
   t.reject_unknown();
 }
 
+// [scene] kind = "gas": the keys of GasSpec (the seed is scene.seed).
+void read_gas(ConfigTable& ts, RunConfig& c) {
+  const bool gas = c.scene_kind == "gas";
+  for (const char* key : {"cells", "phi", "temperature", "periodic_z"})
+    if (!gas && ts.has(key)) ts.fail(key, "is only for kind = 'gas'");
+  if (!gas) return;
+  ts.get("cells", c.gas.cells, 1, 2000);
+  ts.get("phi", c.gas.phi, 1e-6, 0.6);
+  ts.get("temperature", c.gas.temperature, 1e-12, 1e12);
+  c.gas.seed = c.chute.seed;
+  bool periodic_z = true;
+  ts.get("periodic_z", periodic_z);
+  c.gas.walls = !periodic_z;
+  c.setup.event_driven.periodic_z = periodic_z;
+}
+
+// [engine] kind and the event-driven collision rule, [collision].
+void read_engine(const ConfigDocument& doc, RunConfig& c) {
+  EngineSetup& s = c.setup;
+  ConfigTable te = doc.table("engine");
+  te.choice("kind", s.engine, {"soft", "event_driven"});
+  te.reject_unknown();
+  if (s.engine == "soft" && s.event_driven.periodic_z)
+    doc.table("scene").fail("periodic_z", "= true needs engine.kind = 'event_driven' (the soft-sphere engine is periodic "
+                                          "in x and y only; set periodic_z = false for walls at z = 0 and z = L)");
+  ConfigTable tc = doc.table("collision");
+  HardSphereRule& r = s.event_driven.rule;
+  tc.get("restitution", r.e, 0, 1);
+  tc.get("mu", r.mu, 0, 1e6);
+  tc.get("beta0", r.beta0, -1, 1);
+  tc.get("v_bizon", r.v_bizon, 0, 1e12);
+  tc.get("t_c", r.t_c, 0, 1e12);
+  tc.get("contact_window", s.event_driven.contact_window, 1e-12, 1e12);
+  if (r.beta0 > -1 && r.mu == 0) tc.fail("beta0", "needs mu > 0 (rough spheres: Walton's rule limits the tangential impulse by mu)");
+  tc.reject_unknown();
+}
+
 }  // namespace
 
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
   const ConfigDocument doc(text, name, overrides);
-  doc.only_sections({"units", "scene", "contact", "gravity", "run", "output", "analysis", "sweep", "parallel"});
+  doc.only_sections({"units", "scene", "engine", "contact", "collision", "gravity", "run", "output", "analysis", "sweep", "parallel"});
   RunConfig c;
   c.source = name;
   c.text = doc.effective_text();
@@ -81,7 +118,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
 
   ConfigTable ts = doc.table("scene");
   std::string preset = "custom";
-  ts.choice("kind", c.scene_kind, {"chute", "lammps_data"});
+  ts.choice("kind", c.scene_kind, {"chute", "lammps_data", "gas"});
   ts.choice("preset", preset, {"custom", "paper", "paper_large"});
   if (preset == "paper") { c.chute.lx = 20; c.chute.ly = 10; c.chute.n_flowing = 8000; }
   if (preset == "paper_large") { c.chute.lx = 100; c.chute.ly = 40; c.chute.n_flowing = 160000; }
@@ -98,12 +135,14 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ts.get("data_file", c.data_file);
   ts.get("floor", c.chute.floor);
   ts.get("floor_z", c.floor_z);
+  read_gas(ts, c);
   if (c.chute.radius_max < c.chute.radius_min) ts.fail("radius_max", "must be >= radius_min");
   if (c.scene_kind == "lammps_data") ts.require("data_file");
   if (c.scene_kind == "chute" && !std::isnan(c.floor_z)) ts.fail("floor_z", "is only for kind = 'lammps_data' (a chute places its floor itself)");
   ts.reject_unknown();
 
   EngineSetup& s = c.setup;
+  read_engine(doc, c);
   ContactParams& p = s.params;
   ConfigTable tc = doc.table("contact");
   tc.choice("model", s.normal_model, {"hooke", "hertz"});
@@ -133,6 +172,8 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ConfigTable tg = doc.table("gravity");
   tg.get("g", s.gravity.g, 0, 1e12);
   tg.get("theta", s.gravity.theta_deg, -90, 90);
+  if (s.event_driven.periodic_z && std::fabs(s.gravity.vector().z) > 0)
+    tg.fail(tg.has("theta") ? "theta" : "g", "gives gravity a z component, which a scene periodic in z cannot have (set g = 0 or theta = 90)");
   tg.reject_unknown();
 
   ConfigTable tr = doc.table("run");
@@ -143,6 +184,8 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   tr.get("check_every", s.check_every, 1, 2e9);
   tr.get("sort_every", s.sort_every, 0, 2e9);
   tr.choice("backend", c.backend, {"default", "serial", "openmp", "cuda"});
+  if (s.engine == "event_driven" && c.backend == "cuda")
+    tr.fail("backend", "is 'cuda', but engine.kind = 'event_driven' runs on the host (use 'serial' or 'openmp')");
   tr.get("checkpoint_every", c.checkpoint_every, 0, 9e18);
   if (c.checkpoint_every % c.thermo_every != 0)
     tr.fail("checkpoint_every", "must be a multiple of run.thermo_every (" + std::to_string(c.thermo_every) + ")");
@@ -180,6 +223,28 @@ RunConfig load_config(const std::string& path, const std::vector<std::string>& o
   return parse_config(buf.str(), path, overrides);
 }
 
+namespace {
+std::string describe_engine(const RunConfig& c) {
+  const auto& s = c.setup;
+  const HardSphereRule& r = s.event_driven.rule;
+  std::ostringstream o;
+  if (c.scene_kind == "gas")
+    o << "\nscene: gas, " << 4 * c.gas.cells * c.gas.cells * c.gas.cells << " spheres (d = 1, m = 1) on an fcc lattice, phi = "
+      << c.gas.phi << ", T = " << c.gas.temperature << (c.gas.walls ? ", flat walls at z = 0 and L" : ", periodic in z");
+  o << "\nengine: " << s.engine;
+  if (s.engine == "soft") return o.str() + " (soft-sphere DEM; the contact law below)";
+  o << " (hard spheres, exact flights under gravity; the [contact] law is not used)"
+    << "\n  collision: e = " << r.e
+    << (r.v_bizon > 0 ? ", e(v) = 1 - (1 - e)(v_n / " + std::to_string(r.v_bizon) + ")^(3/4) below it (Bizon)" : std::string(" (constant)"))
+    << (r.mu > 0 ? ", Walton rough spheres mu = " + std::to_string(r.mu) + ", beta0 = " + std::to_string(r.beta0) : std::string(", smooth (no spin exchange)"))
+    << "\n  TC model: " << (r.t_c > 0 ? "collisions within t_c = " + std::to_string(r.t_c) + " of a partner's last are elastic" : std::string("off"))
+    << "; walls and frozen spheres: infinite mass, the same rule"
+    << "\n  contacts for z, P(f) and the network: pairs that collided in the last " << s.event_driven.contact_window
+    << " tau, force = impulse / window; run.dt is only the clock of sampling and output";
+  return o.str();
+}
+}  // namespace
+
 std::string describe(const RunConfig& c) {
   const auto& s = c.setup;
   const auto& p = s.params;
@@ -202,6 +267,7 @@ std::string describe(const RunConfig& c) {
     << (p.mu_roll > 0 ? ", rolling resistance mu_roll = " + std::to_string(p.mu_roll) + " (torque mu_roll R_eff |F_n|)" : std::string(", no rolling resistance"))
     << "\n  normal force " << (p.limit_damping ? "clipped at zero (never attractive)" : "may turn attractive at the end of a contact (LAMMPS default)")
     << "\n  frozen (base) partners have infinite mass: m_eff = m_i"
+    << describe_engine(c)
     << "\ngravity: g = " << s.gravity.g << " at theta = " << s.gravity.theta_deg << " deg, g (sin theta, 0, -cos theta)"
     << "\nrun: dt = " << s.dt << ", steps = " << c.steps << ", skin = " << s.skin << " (rebuild at half the skin)"
     << ", thermo every " << c.thermo_every << ", overlap check every " << s.check_every

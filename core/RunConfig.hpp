@@ -10,6 +10,7 @@
 #include "analysis/AnalysisSpec.hpp"
 #include "analysis/SweepSpec.hpp"
 #include "core/ChuteScene.hpp"
+#include "core/GasScene.hpp"
 #include "core/ConfigReader.hpp"
 #include "core/EngineSetup.hpp"
 
@@ -23,6 +24,7 @@ struct RunConfig {
   std::string data_file;
   double floor_z = std::numeric_limits<double>::quiet_NaN();  // lammps_data: a floor wall here, if set
   ChuteSpec chute;
+  GasSpec gas;                // scene.kind = "gas"
   EngineSetup setup;
   double restitution = 0;     // > 0: gamma_n derived from it (see docs/physics.md)
   long steps = 10000;

@@ -156,6 +156,8 @@ Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream
     geometry.box = ck.box;
     geometry.has_floor = ck.has_floor;
     geometry.floor_z = ck.floor_z;
+    geometry.has_ceiling = ck.has_ceiling;
+    geometry.ceiling_z = ck.ceiling_z;
     setup.box = ck.box;
     setup.walls = geometry.walls(setup.params);
     Pipeline pipe = make_pipeline(c, setup, ck.state, log);
@@ -169,6 +171,8 @@ Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream
   ck.box = scene.box;
   ck.has_floor = scene.has_floor;
   ck.floor_z = scene.floor_z;
+  ck.has_ceiling = scene.has_ceiling;
+  ck.ceiling_z = scene.ceiling_z;
   ck.config = c.text;
   return make_pipeline(c, setup, scene.particles, log);
 }

@@ -61,7 +61,9 @@ inline CollisionOutcome collide(CollisionBody& a, CollisionBody& b, const Vec3& 
   }
   const double jn = (1.0 + out.e) * gn / inv_mn, jt = (1.0 + out.beta) / inv_mt;
   out.impulse = -jn * n - jt * gt;
-  const Vec3 lever = cross(n, out.impulse);  // n x J; each body's spin changes by R (n x J) / I
+  // Each body's spin changes by R (n x J) / I; only J's tangential part has a moment (and smooth
+  // spheres, jt = 0, keep their spin exactly).
+  const Vec3 lever = cross(n, -jt * gt);
   a.v += a.inv_mass * out.impulse;
   b.v -= b.inv_mass * out.impulse;
   a.omega += (a.radius * a.inv_inertia) * lever;
