@@ -11,6 +11,7 @@ add_library(repose_core
   Hdf5Reader.cpp
   LammpsData.cpp
   MakeEngine.cpp
+  OverlapRemoval.cpp
   ParticleFrames.cpp
   Pipeline.cpp
   RunConfig.cpp

@@ -81,6 +81,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c, const std::f
     out.write("/engine/history_shear", s.history_shear, {hsize_t(s.history_shear.size() / 3), 3});
     out.write("/engine/last_collision", s.last_collision, {hsize_t(s.last_collision.size())});
     out.write("/engine/grid", s.grid, {hsize_t(s.grid.size())});
+    out.write("/engine/hybrid", s.hybrid, {hsize_t(s.hybrid.size())});
     std::vector<double> rows;
     for (const auto& r : c.thermo) rows.insert(rows.end(), r.begin(), r.end());
     out.write("/thermo_rows", rows, {hsize_t(c.thermo.size()), hsize_t(c.thermo.empty() ? 0 : c.thermo[0].size())});
@@ -116,6 +117,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   s.history_shear = in.doubles("/engine/history_shear");
   if (in.has("/engine/last_collision")) s.last_collision = in.doubles("/engine/last_collision");
   if (in.has("/engine/grid")) s.grid = in.doubles("/engine/grid");
+  if (in.has("/engine/hybrid")) s.hybrid = in.doubles("/engine/hybrid");
   const auto shape = in.shape("/thermo_rows");
   const auto rows = in.doubles("/thermo_rows");
   for (hsize_t r = 0; shape.size() == 2 && r < shape[0]; ++r)

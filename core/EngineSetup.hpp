@@ -34,9 +34,25 @@ struct EventDrivenSetup {
   double contact_window = 0.01;
 };
 
+// The hybrid (EngineSetup::engine = "hybrid", core/HybridEngine.hpp): which engine starts, and
+// the regime monitor. Every check_every steps the monitor measures an expected coordination:
+// in the soft phase the mean number of contacts per flowing sphere (z with base contacts), in the
+// hard phase the collision rate per sphere times the soft contact time (what z would be with soft
+// spheres). Soft to hard when it stays below z_to_hard for `hold` checks in a row; hard to soft
+// when it rises above z_to_soft (z_to_soft > z_to_hard: the hysteresis), or at once when the
+// event-driven engine detects inelastic collapse.
+struct HybridSetup {
+  std::string start = "soft";  // "soft" or "event_driven"
+  long check_every = 1000;
+  double z_to_hard = 0.05, z_to_soft = 0.2;
+  int hold = 3;
+};
+
 struct EngineSetup {
-  std::string engine = "soft";  // "soft" (DEM), "event_driven" (hard spheres)
+  std::string engine = "soft";  // "soft" (DEM), "event_driven" (hard spheres), "hybrid" (both, switching)
   EventDrivenSetup event_driven;
+  HybridSetup hybrid;
+  long start_step = 0;          // the step counter of a fresh start (the hybrid starts engines mid-run)
   Box box;
   Gravity gravity{1.0, 24.0};
   std::string normal_model = "hooke";  // "hooke" or "hertz"
@@ -61,6 +77,7 @@ struct Thermo {
   double ke_trans = 0, ke_rot = 0, pe_grav = 0, elastic = 0;
   double diss_normal = 0, diss_tangential = 0, diss_sliding = 0;
   double z_flowing = 0, z_all = 0, sliding_fraction = 0, max_overlap = 0;
+  int hard = 0;  // 1 when the event-driven engine ran (engine "event_driven", the hybrid's hard phase)
   double total() const {
     return ke_trans + ke_rot + pe_grav + elastic + diss_normal + diss_tangential + diss_sliding;
   }

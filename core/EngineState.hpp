@@ -23,6 +23,8 @@ struct EngineState {
   // Event-driven engine: each particle's last collision time (the TC model) and the cell grid
   // along z ({z_lo, z_cells}); empty for the soft-sphere engine.
   std::vector<double> last_collision, grid;
+  // Hybrid engine: its phase and monitor (HybridEngine::state); empty otherwise.
+  std::vector<double> hybrid;
 };
 
 }  // namespace repose

@@ -42,7 +42,7 @@ class EventDrivenEngine final : public Engine, public SampleSource<Space> {
 
  public:
   EventDrivenEngine(const EngineSetup& setup, const HostParticles& p, std::function<void(const std::string&)> w)
-      : setup_(setup), system_(hard_sphere_setup(setup), p) {
+      : setup_(setup), system_(hard_sphere_setup(setup), p, setup.start_step * setup.dt), step_(setup.start_step) {
     if (w) warn = std::move(w);
     start(p);
   }
@@ -81,7 +81,11 @@ class EventDrivenEngine final : public Engine, public SampleSource<Space> {
     sync();
   }
 
-  Thermo thermo() override { return finish_thermo(thermo_sums(p_, stats_, setup_), step_, setup_.dt); }
+  Thermo thermo() override {
+    Thermo t = finish_thermo(thermo_sums(p_, stats_, setup_), step_, setup_.dt);
+    t.hard = 1;
+    return t;
+  }
   HostParticles host_state() const override { return copy(); }
   HostParticles owned_particles() const override { return copy(); }
 

@@ -5,6 +5,7 @@
 #include "core/Engine.hpp"
 #include "core/EventDrivenEngine.hpp"
 #include "core/ExecutionSpaces.hpp"
+#include "core/HybridEngine.hpp"
 #include "core/SoftSphereEngine.hpp"
 
 namespace repose {
@@ -18,7 +19,7 @@ std::unique_ptr<Engine> with_walls(const EngineSetup& s, const Start& p,
   return std::make_unique<SoftSphereEngine<Space, Law, true>>(s, p, warn);
 }
 
-// The event-driven engine: host spaces only, one process.
+// The event-driven engine and the hybrid: host spaces only, one process.
 template <class Space, class Start>
 std::unique_ptr<Engine> event_driven(const EngineSetup& s, const Start& start, std::function<void(const std::string&)> warn) {
   if (s.parallel.comm != MPI_COMM_NULL) {
@@ -27,6 +28,7 @@ std::unique_ptr<Engine> event_driven(const EngineSetup& s, const Start& start, s
     if (ranks > 1) throw std::invalid_argument("the event-driven engine runs on one process (launched on " + std::to_string(ranks) + " ranks)");
   }
   if constexpr (Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible) {
+    if (s.engine == "hybrid") return std::make_unique<HybridEngine<Space>>(s, start, std::move(warn));
     return std::make_unique<EventDrivenEngine<Space>>(s, start, std::move(warn));
   } else {
     throw std::invalid_argument(std::string("the event-driven engine runs on the host, not on ") + Space::name() +
@@ -37,8 +39,8 @@ std::unique_ptr<Engine> event_driven(const EngineSetup& s, const Start& start, s
 // The law the setup names, from either kind of start.
 template <class Space, class Start>
 std::unique_ptr<Engine> with_law(const EngineSetup& s, const Start& start, std::function<void(const std::string&)> warn) {
-  if (s.engine == "event_driven") return event_driven<Space>(s, start, std::move(warn));
-  if (s.engine != "soft") throw std::invalid_argument("unknown engine '" + s.engine + "' (allowed: soft, event_driven)");
+  if (s.engine == "event_driven" || s.engine == "hybrid") return event_driven<Space>(s, start, std::move(warn));
+  if (s.engine != "soft") throw std::invalid_argument("unknown engine '" + s.engine + "' (allowed: soft, event_driven, hybrid)");
   if (s.event_driven.periodic_z) throw std::invalid_argument("periodic z is for the event-driven engine only (the soft-sphere engine is periodic in x and y)");
   const bool rolling = s.params.mu_roll > 0;
   if (rolling && !s.friction) throw std::invalid_argument("rolling resistance (mu_roll > 0) needs friction = true");

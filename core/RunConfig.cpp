@@ -84,9 +84,20 @@ void read_gas(ConfigTable& ts, RunConfig& c) {
 void read_engine(const ConfigDocument& doc, RunConfig& c) {
   EngineSetup& s = c.setup;
   ConfigTable te = doc.table("engine");
-  te.choice("kind", s.engine, {"soft", "event_driven"});
+  te.choice("kind", s.engine, {"soft", "event_driven", "hybrid"});
   te.reject_unknown();
-  if (s.engine == "soft" && s.event_driven.periodic_z)
+  ConfigTable th = doc.table("hybrid");
+  for (const char* key : {"start", "check_every", "z_to_hard", "z_to_soft", "hold"})
+    if (s.engine != "hybrid" && th.has(key)) th.fail(key, "is only for engine.kind = 'hybrid'");
+  th.choice("start", s.hybrid.start, {"soft", "event_driven"});
+  th.get("check_every", s.hybrid.check_every, 1, 9e18);
+  th.get("z_to_hard", s.hybrid.z_to_hard, 0, 100);
+  th.get("z_to_soft", s.hybrid.z_to_soft, 0, 100);
+  th.get("hold", s.hybrid.hold, 1, 1e6);
+  if (s.hybrid.z_to_soft <= s.hybrid.z_to_hard)
+    th.fail("z_to_soft", "must be above z_to_hard (" + std::to_string(s.hybrid.z_to_hard) + "): the hysteresis");
+  th.reject_unknown();
+  if (s.engine != "event_driven" && s.event_driven.periodic_z)
     doc.table("scene").fail("periodic_z", "= true needs engine.kind = 'event_driven' (the soft-sphere engine is periodic "
                                           "in x and y only; set periodic_z = false for walls at z = 0 and z = L)");
   ConfigTable tc = doc.table("collision");
@@ -101,11 +112,34 @@ void read_engine(const ConfigDocument& doc, RunConfig& c) {
   tc.reject_unknown();
 }
 
+// The hybrid's hard phase collides like its soft phase unless told otherwise: e from the Hooke law
+// in closed form (two mean spheres), mu from [contact], beta0 (below), and the TC model with t_c = the soft
+// contact time (a hard collision within one soft contact time of the last is elastic: the soft
+// spheres would still be in that contact), which keeps clusters from collapsing.
+void hybrid_collision_defaults(const ConfigDocument& doc, RunConfig& c) {
+  const ConfigTable tc = doc.table("collision");
+  EngineSetup& s = c.setup;
+  const ContactParams& p = s.params;
+  if (!tc.has("restitution")) {
+    if (s.normal_model != "hooke")
+      tc.fail("restitution", "must be given for engine.kind = 'hybrid' with contact.model = 'hertz' (its e depends on the speed)");
+    const double r = c.scene_kind == "gas" ? 0.5 : 0.5 * (c.chute.radius_min + c.chute.radius_max);
+    const double meff = 0.5 * sphere_mass(r, c.scene_kind == "gas" ? 6.0 / pi : c.chute.density);
+    s.event_driven.rule.e = p.limit_damping ? hooke_restitution_clipped(p.kn, p.gamma_n, meff) : hooke_restitution(p.kn, p.gamma_n, meff);
+    if (!tc.has("t_c"))
+      s.event_driven.rule.t_c = p.limit_damping ? hooke_contact_time_clipped(p.kn, p.gamma_n, meff) : hooke_contact_time(p.kn, p.gamma_n, meff);
+  }
+  if (!tc.has("mu") && s.friction) s.event_driven.rule.mu = p.mu;
+  // A sticking Cundall-Strack contact with k_t = 2/7 k_n oscillates with the normal period, and
+  // gamma_t = gamma_n/2 damps it 7/4 times as fast: beta0 = e^(7/4) (an approximation).
+  if (!tc.has("beta0") && s.event_driven.rule.mu > 0) s.event_driven.rule.beta0 = std::pow(s.event_driven.rule.e, 1.75);
+}
+
 }  // namespace
 
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
   const ConfigDocument doc(text, name, overrides);
-  doc.only_sections({"units", "scene", "engine", "contact", "collision", "gravity", "run", "output", "analysis", "sweep", "parallel"});
+  doc.only_sections({"units", "scene", "engine", "hybrid", "contact", "collision", "gravity", "run", "output", "analysis", "sweep", "parallel"});
   RunConfig c;
   c.source = name;
   c.text = doc.effective_text();
@@ -131,6 +165,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ts.get("base_ratio", c.chute.base_ratio, 0.05, 20);
   ts.get("base_band", c.chute.base_band, 0.5, 20);
   ts.get("initial_speed", c.chute.initial_speed, 0, 1e3);
+  ts.get("fill_spacing", c.chute.fill_spacing, 1.0, 100);
   ts.get("seed", c.chute.seed, 0, 9.2e18);
   ts.get("data_file", c.data_file);
   ts.get("floor", c.chute.floor);
@@ -168,6 +203,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   if (p.mu_roll > 0 && !s.friction) tc.fail("mu_roll", "needs friction = true (rolling resistance acts on spinning spheres)");
   tc.get("limit_damping", p.limit_damping);
   tc.reject_unknown();
+  if (s.engine == "hybrid") hybrid_collision_defaults(doc, c);
 
   ConfigTable tg = doc.table("gravity");
   tg.get("g", s.gravity.g, 0, 1e12);
@@ -184,8 +220,8 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   tr.get("check_every", s.check_every, 1, 2e9);
   tr.get("sort_every", s.sort_every, 0, 2e9);
   tr.choice("backend", c.backend, {"default", "serial", "openmp", "cuda"});
-  if (s.engine == "event_driven" && c.backend == "cuda")
-    tr.fail("backend", "is 'cuda', but engine.kind = 'event_driven' runs on the host (use 'serial' or 'openmp')");
+  if (s.engine != "soft" && c.backend == "cuda")
+    tr.fail("backend", "is 'cuda', but engine.kind = '" + s.engine + "' runs on the host (use 'serial' or 'openmp')");
   tr.get("checkpoint_every", c.checkpoint_every, 0, 9e18);
   if (c.checkpoint_every % c.thermo_every != 0)
     tr.fail("checkpoint_every", "must be a multiple of run.thermo_every (" + std::to_string(c.thermo_every) + ")");
@@ -233,8 +269,15 @@ std::string describe_engine(const RunConfig& c) {
       << c.gas.phi << ", T = " << c.gas.temperature << (c.gas.walls ? ", flat walls at z = 0 and L" : ", periodic in z");
   o << "\nengine: " << s.engine;
   if (s.engine == "soft") return o.str() + " (soft-sphere DEM; the contact law below)";
-  o << " (hard spheres, exact flights under gravity; the [contact] law is not used)"
-    << "\n  collision: e = " << r.e
+  if (s.engine == "hybrid") {
+    const HybridSetup& h = s.hybrid;
+    o << " (starts " << h.start << "; every " << h.check_every << " steps the expected coordination z is measured: soft to hard "
+      << "when z < " << h.z_to_hard << " for " << h.hold << " checks, hard to soft when z > " << h.z_to_soft
+      << " or on inelastic collapse; soft phase: the [contact] law; hard phase:)";
+  } else {
+    o << " (hard spheres, exact flights under gravity; the [contact] law is not used)";
+  }
+  o << "\n  collision: e = " << r.e
     << (r.v_bizon > 0 ? ", e(v) = 1 - (1 - e)(v_n / " + std::to_string(r.v_bizon) + ")^(3/4) below it (Bizon)" : std::string(" (constant)"))
     << (r.mu > 0 ? ", Walton rough spheres mu = " + std::to_string(r.mu) + ", beta0 = " + std::to_string(r.beta0) : std::string(", smooth (no spin exchange)"))
     << "\n  TC model: " << (r.t_c > 0 ? "collisions within t_c = " + std::to_string(r.t_c) + " of a partner's last are elastic" : std::string("off"))

@@ -30,13 +30,13 @@ namespace {
 
 const char* const thermo_fields[] = {"step", "time", "ke_trans", "ke_rot", "pe_grav", "elastic", "diss_normal",
                                      "diss_tangential", "diss_sliding", "z_flowing", "z_all", "sliding_fraction",
-                                     "max_overlap"};
+                                     "max_overlap", "hard"};
 
 std::vector<double> thermo_row(const Thermo& t) {
   const double n = std::max(1, t.n_flowing);
   return {double(t.step), t.time, t.ke_trans / n, t.ke_rot / n, t.pe_grav / n, t.elastic / n,
           t.diss_normal / n, t.diss_tangential / n, t.diss_sliding / n, t.z_flowing, t.z_all,
-          t.sliding_fraction, t.max_overlap};
+          t.sliding_fraction, t.max_overlap, double(t.hard)};
 }
 
 // The inverse for the log's ledger baseline (energies per particle: n_flowing = 1).
@@ -49,7 +49,9 @@ Thermo thermo_of_row(const std::vector<double>& r) {
 }
 
 void append_thermo(Hdf5File& out, const std::vector<double>& row) {
-  for (std::size_t k = 0; k < std::size(thermo_fields); ++k) out.append(std::string("/thermo/") + thermo_fields[k], row[k]);
+  // (A checkpoint written before the column "hard" existed has shorter rows: soft, 0.)
+  for (std::size_t k = 0; k < std::size(thermo_fields); ++k)
+    out.append(std::string("/thermo/") + thermo_fields[k], k < row.size() ? row[k] : 0.0);
 }
 
 // This rank's particles at their rows (global-id order) of /particles/final.

@@ -30,7 +30,7 @@ template <class Space, class Law, bool HasWalls>
 class SoftSphereEngine final : public Engine, public SampleSource<Space> {
  public:
   SoftSphereEngine(const EngineSetup& setup, const HostParticles& host, std::function<void(const std::string&)> w)
-      : setup_(setup) {
+      : setup_(setup), step_(setup.start_step) {
     start(host, w);
     if (domain_) {
       wrap_periodic(p_, setup_.box);
