@@ -60,5 +60,9 @@ set_tests_properties(test_mpi_run PROPERTIES LABELS "cli;mpi")
 add_test(NAME test_event_driven_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_event_driven_run.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_event_driven_run PROPERTIES LABELS cli)
 
+# The hybrid end to end: soft to hard, hard to soft (resumed across the switch bit for bit), collapse.
+add_test(NAME test_hybrid_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hybrid_run.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_hybrid_run PROPERTIES LABELS cli)
+
 add_test(NAME test_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_sweep PROPERTIES LABELS cli)

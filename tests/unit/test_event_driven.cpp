@@ -12,6 +12,7 @@
 #include "core/GasScene.hpp"
 #include "core/HardSphereSystem.hpp"
 #include "core/NumericalError.hpp"
+#include "core/OverlapRemoval.hpp"
 #include "core/PolynomialRoots.hpp"
 #include "physics/Restitution.hpp"
 
@@ -345,6 +346,58 @@ TEST(EventDriven, HomogeneousCoolingFollowsHaffsLawWithTheSonineCorrection) {
     EXPECT_NEAR(sys.dissipated() + sys.kinetic_energy(), 1.5 * gas.particles.n, 1e-9 * gas.particles.n);
   }
   for (int k = 0; k <= points; ++k) EXPECT_NEAR(T[k], 1.0, 0.02) << "t - t_start = " << k * step << " (t0 = " << t0 << ")";
+}
+
+// Soft to hard: a random overlapping packing (overlaps up to 5% of a diameter, across the periodic
+// faces and against a frozen sphere and a wall) is separated; momenta and kinetic energy are
+// untouched, no overlap remains, and no sphere moved much more than the largest overlap.
+TEST(OverlapRemoval, SeparatesWithoutTouchingMomentaAndMovesLittle) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  GasSpec spec;
+  spec.cells = 4;
+  spec.phi = 0.4;
+  Gas gas = build_gas(spec);
+  HostParticles& p = gas.particles;
+  for (int i = 0; i < p.n; ++i) {
+    p.radius(i) = 0.5 * (1.0 + 0.1 * u(rng));  // swell: overlaps up to a few percent
+    p.mass(i) = 1 + u(rng);
+  }
+  p.flag(0) = Frozen;
+  PlaneWall floor;
+  floor.point = {0, 0, 0.3};
+  const std::vector<PlaneWall> walls{floor};
+  HostParticles before(p.n);
+  deep_copy_particles(before, p);
+  const OverlapRemovalReport r = remove_overlaps(p, gas.box, false, walls);
+  EXPECT_GT(r.pairs, 20);
+  EXPECT_GT(r.max_overlap, 0.01);
+  for (int i = 0; i < p.n; ++i)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(p.v(i, d), before.v(i, d));
+      EXPECT_EQ(p.omega(i, d), before.omega(i, d));
+    }
+  EXPECT_EQ(p.x(0, 0), before.x(0, 0));  // the frozen sphere stays
+  EXPECT_LT(r.max_displacement, 3 * r.max_overlap);
+  // No overlap left (brute force over all pairs and images).
+  for (int i = 0; i < p.n; ++i) {
+    if (p.flag(i) != Frozen) EXPECT_GE(p.x(i, 2) - floor.point.z, p.radius(i) * (1 - 1e-12));
+    for (int j = i + 1; j < p.n; ++j) {
+      if (p.flag(i) == Frozen && p.flag(j) == Frozen) continue;
+      double r2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        double dx = p.x(j, d) - p.x(i, d);
+        if (d < 2) dx -= gas.box.length(d) * std::round(dx / gas.box.length(d));
+        r2 += dx * dx;
+      }
+      EXPECT_GE(std::sqrt(r2), (p.radius(i) + p.radius(j)) * (1 - 1e-12)) << i << " " << j;
+    }
+  }
+  // The hard-sphere engine accepts the result.
+  HardSphereSetup s;
+  s.box = gas.box;
+  s.walls = walls;
+  EXPECT_NO_THROW(HardSphereSystem(s, p));
 }
 
 }  // namespace repose::test
