@@ -19,3 +19,6 @@ target_link_libraries(bench_speed_error PRIVATE repose_core)
 
 add_executable(bench_event_driven bench_event_driven.cpp)
 target_link_libraries(bench_event_driven PRIVATE repose_core)
+
+add_executable(bench_hard_sphere_limit bench_hard_sphere_limit.cpp)
+target_link_libraries(bench_hard_sphere_limit PRIVATE repose_core)

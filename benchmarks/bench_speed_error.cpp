@@ -24,6 +24,7 @@
 #include "core/Engine.hpp"
 #include "core/ExecutionSpaces.hpp"
 #include "physics/Restitution.hpp"
+#include "ImpactErrors.hpp"
 
 using namespace repose;
 
@@ -33,48 +34,6 @@ struct Point {
   const char* sweep;
   double kn, gamma_n, dt;
 };
-
-// Mean |error| over contact phases of the restitution and the contact time of two equal spheres.
-void impact_errors(const Point& pt, double& e_err, double& tc_err) {
-  const double meff = 0.5;
-  const double e = hooke_restitution(pt.kn, pt.gamma_n, meff), tc = hooke_contact_time(pt.kn, pt.gamma_n, meff);
-  e_err = tc_err = 0;
-  const int phases = 8;
-  for (int k = 0; k < phases; ++k) {
-    EngineSetup s;
-    s.box.hi[0] = s.box.hi[1] = 20;
-    s.gravity = {0.0, 0.0};
-    s.params.kn = pt.kn;
-    s.params.kt = 2.0 / 7.0 * pt.kn;
-    s.params.gamma_n = pt.gamma_n;
-    s.params.gamma_t = 0.5 * pt.gamma_n;
-    s.friction = false;
-    s.dt = pt.dt;
-    const double v0 = 1.0, gap = v0 * s.dt * (10.0 + (k + 0.5) / phases);
-    HostParticles p(2);
-    for (int i = 0; i < 2; ++i) {
-      p.x(i, 0) = p.x(i, 1) = 10;
-      p.x(i, 2) = 10 + (i ? 1 : -1) * (0.5 + 0.5 * gap);
-      p.v(i, 2) = (i ? -0.5 : 0.5) * v0;
-      p.radius(i) = 0.5;
-      p.mass(i) = sphere_mass(0.5, 6.0 / 3.14159265358979323846);
-      p.gid(i) = i;
-    }
-    auto engine = make_engine<DefaultSpace>(s, p);
-    double t_on = -1, t_off = -1, prev = 0;
-    for (long step = 1; step < 1000000 && t_off < 0; ++step) {
-      engine->run(1);
-      const HostParticles q = engine->host_state();
-      const double overlap = 1.0 - (q.x(1, 2) - q.x(0, 2)), t = step * s.dt;
-      if (t_on < 0 && overlap > 0) t_on = t - s.dt * overlap / (overlap - prev);
-      if (t_on >= 0 && overlap <= 0) t_off = t - s.dt * overlap / (overlap - prev);
-      prev = overlap;
-    }
-    const HostParticles q = engine->host_state();
-    e_err += std::fabs((q.v(1, 2) - q.v(0, 2)) / v0 / e - 1.0) / phases;
-    tc_err += std::fabs((t_off - t_on) / tc - 1.0) / phases;
-  }
-}
 
 // The mean overlap over contacts, brute force (the scene is small).
 double mean_overlap(const HostParticles& p, const Box& box) {
@@ -110,7 +69,7 @@ int main(int argc, char** argv) {
   std::printf("# sweep kn gamma_n dt tc_over_dt p_steps_per_s wall_s_per_tau e_error tc_error ledger_per_tau mean_overlap\n");
   for (const Point& pt : points) {
     double e_err = 0, tc_err = 0;
-    impact_errors(pt, e_err, tc_err);
+    impact_errors(pt.kn, pt.gamma_n, pt.dt, e_err, tc_err);
     EngineSetup s;
     s.box = scene.box;
     s.params.kn = pt.kn;
