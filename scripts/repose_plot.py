@@ -25,6 +25,26 @@ def save(fig, out, name):
     plt.close(fig)
 
 
+def shade_hard_phases(ax, t, th):
+    """Grey bands where the event-driven engine ran (engine "event_driven", the hybrid's hard phase)."""
+    hard = th.get("hard")
+    if hard is None or not hard.any():
+        return
+    labelled = False
+    k = 0
+    while k < len(t):
+        if hard[k]:
+            j = k
+            while j + 1 < len(t) and hard[j + 1]:
+                j += 1
+            lo = t[k - 1] if k > 0 else t[0]  # a row describes the interval that ends at it
+            ax.axvspan(lo, t[j], color="0.85", zorder=0, label=None if labelled else "event-driven")
+            labelled = True
+            k = j + 1
+        else:
+            k += 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("output")
@@ -47,6 +67,7 @@ def main():
         fig, ax = plt.subplots(figsize=(6, 4))
         ax.semilogy(t, th["ke_trans"], label="translational")
         ax.semilogy(t, th["ke_rot"], label="rotational")
+        shade_hard_phases(ax, t, th)
         ax.set_xlabel(r"$t / \tau$")
         ax.set_ylabel(r"kinetic energy per flowing particle $[m g d]$")
         ax.legend()
