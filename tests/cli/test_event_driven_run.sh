@@ -44,20 +44,7 @@ grep -q "engine: event-driven hard spheres" "$tmp/straight.log"
 "$repose" run "$tmp/gas.toml" --set output.file=\"$tmp/split.h5\" --resume >> "$tmp/split.log" 2>&1
 grep -q "resumed from" "$tmp/split.log"
 
-/usr/bin/python3 - "$tmp/straight.h5" "$tmp/split.h5" <<'PY'
-import sys, h5py, numpy as np
-a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-names = []
-a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
-for n in names:
-    x, y = a[n][()], b[n][()]
-    assert x.shape == y.shape, (n, x.shape, y.shape)
-    if n.startswith("analysis/profiles"):
-        assert np.allclose(x, y, rtol=1e-12, atol=1e-14), n
-    else:
-        assert np.array_equal(x, y), (n, np.abs(x - y).max())
-print(f"{len(names)} datasets identical to the uninterrupted run")
-PY
+/usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/straight.h5" "$tmp/split.h5"
 # The ledger column of the log: kinetic + dissipated is conserved to round-off.
 worst=$(awk '/ledger/ { for (i = 1; i < NF; ++i) if ($i == "ledger") { v = $(i + 1); if (v < 0) v = -v; if (v > m) m = v } } END { print m + 0 }' "$tmp/straight.log")
 /usr/bin/python3 -c "import sys; assert float(sys.argv[1]) < 1e-12, sys.argv[1]" "$worst"

@@ -80,20 +80,7 @@ switch=$(grep -o "hybrid, step [0-9]*: hard to soft" "$tmp/pour.log" | grep -o "
 "$repose" run "$tmp/pour.toml" --set output.file=\"$tmp/split.h5\" --set run.steps=40000 > "$tmp/split.log" 2>&1
 "$repose" run "$tmp/pour.toml" --set output.file=\"$tmp/split.h5\" --resume >> "$tmp/split.log" 2>&1
 grep -q "hybrid, step $switch: hard to soft" "$tmp/split.log" || { echo "the resumed run did not switch at step $switch"; cat "$tmp/split.log"; exit 1; }
-/usr/bin/python3 - "$tmp/pour.h5" "$tmp/split.h5" <<'PY'
-import sys, h5py, numpy as np
-a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-names = []
-a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
-for n in names:
-    x, y = a[n][()], b[n][()]
-    assert x.shape == y.shape, (n, x.shape, y.shape)
-    if n.startswith("analysis/profiles"):
-        assert np.allclose(x, y, rtol=1e-12, atol=1e-14), n
-    else:
-        assert np.array_equal(x, y), (n, np.abs(x - y).max())
-print(f"pour: {len(names)} datasets identical after a resume in the hard phase (the switch at the same step)")
-PY
+/usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/pour.h5" "$tmp/split.h5" "identical after a resume in the hard phase (the switch at the same step)"
 
 # 3. Inelastic collapse: redone soft.
 cat > "$tmp/collapse.toml" <<TOML

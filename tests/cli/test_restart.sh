@@ -46,20 +46,7 @@ wait $pid || { echo "the last resume failed"; tail -5 "$tmp/run.log"; exit 1; }
 # must have logged.
 [[ $(grep -c "resumed from" "$tmp/run.log") -ge 1 ]] || { echo "no resume logged"; exit 1; }
 
-/usr/bin/python3 - "$tmp/straight.h5" "$tmp/run.h5" <<'PY'
-import sys, h5py, numpy as np
-a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-names = []
-a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
-for n in names:
-    x, y = a[n][()], b[n][()]
-    assert x.shape == y.shape, (n, x.shape, y.shape)
-    if n.startswith("analysis/profiles"):
-        assert np.allclose(x, y, rtol=1e-12, atol=1e-14), n
-    else:
-        assert np.array_equal(x, y), (n, np.abs(x - y).max())
-print(f"{len(names)} datasets identical to the uninterrupted run")
-PY
+/usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/straight.h5" "$tmp/run.h5"
 
 # A changed physics key is refused; so is a corrupt checkpoint (one flipped byte).
 set +e

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "core/EventDrivenEngine.hpp"
 #include "core/GasScene.hpp"
 #include "core/HardSphereSystem.hpp"
 #include "core/NumericalError.hpp"
@@ -398,6 +399,53 @@ TEST(OverlapRemoval, SeparatesWithoutTouchingMomentaAndMovesLittle) {
   s.box = gas.box;
   s.walls = walls;
   EXPECT_NO_THROW(HardSphereSystem(s, p));
+}
+
+// The analysis stage's contacts are the window's collisions: every flowing sphere's velocity
+// change over the window is the sum of its contact forces times the window, divided by its mass
+// (a gas without gravity or walls: collisions are all that act), and z counts them.
+TEST(EventDrivenEngine, ContactsAreTheImpulsesOfTheWindow) {
+  GasSpec spec;
+  spec.cells = 5;
+  spec.phi = 0.2;
+  const Gas gas = build_gas(spec);
+  EngineSetup s;
+  s.engine = "event_driven";
+  s.box = gas.box;
+  s.gravity = {0.0, 0.0};
+  s.dt = 1e-3;
+  s.event_driven.periodic_z = true;
+  s.event_driven.rule.e = 0.9;
+  s.event_driven.rule.mu = 0.4;
+  s.event_driven.rule.beta0 = 0.3;
+  s.event_driven.contact_window = 0.2;
+  using Host = Kokkos::DefaultHostExecutionSpace;
+  EventDrivenEngine<Host> engine(s, gas.particles, {});
+  engine.run(500);
+  const HostParticles before = engine.host_state();
+  const long collisions0 = engine.system().counters().sphere;
+  engine.run(200, true);  // exactly the window
+  const HostParticles after = engine.host_state();
+  const SampleView<Host> view = engine.sample_view();
+  std::vector<Vec3> dv(after.n);
+  int contacts = 0;
+  for (int i = 0; i < after.n; ++i)
+    for (int k = 0; k < view.list.count(i); ++k) {
+      ASSERT_EQ(view.stats.pair_force(i, k, 4), 1.0);
+      const int j = view.list.neigh(i, k);
+      const Vec3 f{view.stats.pair_force(i, k, 0), view.stats.pair_force(i, k, 1), view.stats.pair_force(i, k, 2)};
+      dv[i] += (0.2 / after.mass(i)) * f;
+      dv[j] -= (0.2 / after.mass(j)) * f;
+      ++contacts;
+    }
+  const long collisions = engine.system().counters().sphere - collisions0;
+  ASSERT_GT(collisions, 100);
+  EXPECT_LE(contacts, collisions);           // a pair that collided twice is one contact
+  EXPECT_GE(contacts, 0.9 * collisions);
+  for (int i = 0; i < after.n; ++i)
+    for (int d = 0; d < 3; ++d)
+      EXPECT_NEAR(after.v(i, d) - before.v(i, d), d == 0 ? dv[i].x : d == 1 ? dv[i].y : dv[i].z, 1e-12) << i;
+  EXPECT_NEAR(engine.thermo().z_flowing, 2.0 * contacts / after.n, 1e-12);
 }
 
 }  // namespace repose::test
