@@ -4,12 +4,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <memory>
 #include <iomanip>
 #include <sstream>
 #include <vector>
 
+#include "core/AtomicFile.hpp"
 #include "core/BuildInfo.hpp"
+#include "core/Checkpoint.hpp"
 #include "core/Hdf5File.hpp"
+#include "core/Hdf5Reader.hpp"
 #include "core/Pipeline.hpp"
 
 namespace repose {
@@ -32,26 +37,42 @@ struct Stage {
   double ke_mean = 0, ke_last = 0;  // of the last window, per flowing particle
 };
 
-// Runs stages on a pipeline, each into its own group of the output.
+// The file that holds stage k's group until the sweep assembles its output (written atomically
+// when the stage ends: a stage file that exists is complete).
+std::string stage_file(const RunConfig& c, int k) { return c.output + ".stage_" + std::to_string(k) + ".h5"; }
+std::string stage_group(int k) { return "/sweep/stage_" + std::to_string(k); }
+
+// Runs stages on a pipeline, stage k into stage_group(k) of stage_file(k).
 class StageRunner {
  public:
-  StageRunner(const RunConfig& c, Hdf5File& out, std::ostream& log) : c_(c), s_(c.sweep), out_(out), log_(log) {}
+  StageRunner(const RunConfig& c, std::ostream& log) : c_(c), s_(c.sweep), log_(log) {}
 
   // raising: theta goes up from a pile at rest (stops when the flow starts, or stays at rest).
-  Stage run(Pipeline& pipe, double theta, bool raising) {
+  Stage run(Pipeline& pipe, double theta, bool raising, int k) {
+    Stage st;
+    write_atomically(stage_file(c_, k), [&](const std::string& tmp) {
+      Hdf5File out(tmp);
+      st = run_into(out, pipe, theta, raising, stage_group(k));
+      out.close();
+    });
+    return st;
+  }
+
+ private:
+  Stage run_into(Hdf5File& out, Pipeline& pipe, double theta, bool raising, const std::string& group) {
+    out_ = &out;
     Engine& engine = *pipe.engine;
     engine.set_gravity(Gravity{c_.setup.gravity.g, theta});
     auto analysis = pipe.new_analysis(engine);
-    const std::string group = "/sweep/stage_" + std::to_string(count_++);
     std::vector<double> means;
     Stage st;
     st.theta = theta;
     for (int w = 0; w < s_.max_windows; ++w) {
       window(engine, *analysis, group, st);
       means.push_back(st.ke_mean);
-      out_.set_prefix(group + "/windows/w_" + std::to_string(w));
-      analysis->write(out_);
-      out_.set_prefix("");
+      out.set_prefix(group + "/windows/w_" + std::to_string(w));
+      analysis->write(out);
+      out.set_prefix("");
       log_ << "  theta " << std::fixed << std::setprecision(3) << theta << "  window " << w << std::scientific
            << std::setprecision(3) << "  KE/N mean " << st.ke_mean << "  last " << st.ke_last << "\n" << std::flush;
       const bool enough = w + 1 >= s_.min_windows;
@@ -60,19 +81,15 @@ class StageRunner {
       if (raising && enough && st.ke_last < s_.ke_stop) { st.outcome = Outcome::Stopped; break; }
       if (!raising && enough && steady(means)) { st.outcome = Outcome::Steady; break; }
     }
-    out_.set_prefix(group);
-    analysis->write(out_);
-    out_.attribute("/", "theta", theta);
-    out_.attribute("/", "outcome", std::string(name(st.outcome)));
-    out_.set_prefix("");
-    out_.flush();
+    out.set_prefix(group);
+    analysis->write(out);
+    out.attribute("/", "theta", theta);
+    out.attribute("/", "outcome", std::string(name(st.outcome)));
+    out.set_prefix("");
     log_ << "stage " << group << ": theta " << std::fixed << std::setprecision(3) << theta << " " << name(st.outcome) << "\n";
-    stages_.push_back(st);
     return st;
   }
-  const std::vector<Stage>& stages() const { return stages_; }
 
- private:
   bool steady(const std::vector<double>& m) const {
     const std::size_t n = m.size();
     if (n < 3) return false;
@@ -97,7 +114,7 @@ class StageRunner {
       const double n = std::max(1, t.n_flowing), ke = t.ke_trans / n;
       const double row[] = {double(t.step), t.time, ke, t.ke_rot / n, t.z_all};
       const char* fields[] = {"step", "time", "ke_trans", "ke_rot", "z_all"};
-      for (int k = 0; k < 5; ++k) out_.append(group + "/thermo/" + fields[k], row[k]);
+      for (int k = 0; k < 5; ++k) out_->append(group + "/thermo/" + fields[k], row[k]);
       sum += ke;
       ++rows;
       st.ke_last = ke;
@@ -107,10 +124,8 @@ class StageRunner {
 
   const RunConfig& c_;
   const SweepSpec& s_;
-  Hdf5File& out_;
   std::ostream& log_;
-  int count_ = 0;
-  std::vector<Stage> stages_;
+  Hdf5File* out_ = nullptr;  // the stage's file while it runs
 };
 
 // The angles of the lowering part: step, then fine_step below fine_below, down to theta_end
@@ -121,9 +136,152 @@ double next_angle(double theta, const SweepSpec& s) {
   return theta > s.theta_end + 1e-9 ? std::max(next, s.theta_end) : next;
 }
 
+// Where the protocol stands after a stage: what a resumed sweep continues from.
+struct Progress {
+  enum Phase { Lowering, Bisecting, Raising, Done };
+  int phase = Lowering;
+  double theta = 0;         // the next stage's angle
+  int bisection = 0;        // trials done
+  double flowing_theta = 0; // the last angle that flowed while lowering
+  double at_rest = 0;       // raising: the last angle at which the pile stayed at rest
+  SweepResult result;
+  std::vector<Stage> stages;
+  EngineState current, flowing, rest;  // the continuing pipeline's state; the bracket's flowing top and stopped bottom
+};
+
+void save(const RunConfig& c, const Scene& scene, const Progress& p) {
+  Checkpoint ck;
+  ck.state = p.current;
+  ck.box = scene.box;
+  ck.has_floor = scene.has_floor;
+  ck.floor_z = scene.floor_z;
+  ck.config = c.text;
+  write_checkpoint(c.checkpoint, ck, [&](Hdf5File& out) {
+    const SweepResult& r = p.result;
+    out.write("/sweep_progress/numbers", std::vector<double>{double(p.phase), p.theta, double(p.bisection), p.flowing_theta,
+                                                             p.at_rest, r.theta_r_lo, r.theta_r_hi, r.theta_m_lo, r.theta_m_hi}, {9});
+    std::vector<double> stages;
+    for (const Stage& st : p.stages) stages.insert(stages.end(), {st.theta, double(int(st.outcome)), st.ke_mean, st.ke_last});
+    out.write("/sweep_progress/stages", stages, {hsize_t(p.stages.size()), 4});
+    if (p.flowing.particles.n > 0) write_engine_state(out, "/sweep_progress/flowing", p.flowing);
+    if (p.rest.particles.n > 0) write_engine_state(out, "/sweep_progress/rest", p.rest);
+  });
+}
+
+Progress load(const RunConfig& c) {
+  const Checkpoint ck = read_checkpoint(c.checkpoint);
+  if (ck.config != c.text)
+    throw ConfigError(c.source + ": the configuration differs from the one that wrote " + c.checkpoint + " (a sweep resumes only unchanged)");
+  const Hdf5Reader in(c.checkpoint);
+  if (!in.has("/sweep_progress/numbers")) throw ConfigError(c.checkpoint + ": not a sweep's checkpoint (it was written by `repose run`)");
+  const auto n = in.doubles("/sweep_progress/numbers");
+  const auto st = in.doubles("/sweep_progress/stages");
+  if (n.size() != 9 || st.size() % 4 != 0) throw std::runtime_error(c.checkpoint + ": /sweep_progress has the wrong shape");
+  Progress p;
+  p.phase = int(n[0]); p.theta = n[1]; p.bisection = int(n[2]); p.flowing_theta = n[3]; p.at_rest = n[4];
+  p.result = SweepResult{n[5], n[6], n[7], n[8], 0};
+  for (std::size_t k = 0; k < st.size(); k += 4) p.stages.push_back(Stage{st[k], Outcome(int(st[k + 1])), st[k + 2], st[k + 3]});
+  p.current = ck.state;
+  if (in.has("/sweep_progress/flowing/gid")) p.flowing = read_engine_state(in, "/sweep_progress/flowing");
+  if (in.has("/sweep_progress/rest/gid")) p.rest = read_engine_state(in, "/sweep_progress/rest");
+  return p;
+}
+
+// Runs the protocol's next stage and moves p on; `pipe` is the continuing pipeline (lowering, or
+// the pile being raised), made anew from a state when a phase starts.
+void next_stage(const RunConfig& c, const EngineSetup& setup, StageRunner& runner, std::unique_ptr<Pipeline>& pipe,
+                Progress& p, std::ostream& log) {
+  const SweepSpec& s = c.sweep;
+  SweepResult& r = p.result;
+  const int k = int(p.stages.size());
+  auto start_raising = [&] {
+    p.phase = Progress::Raising;
+    p.at_rest = r.theta_r_lo;
+    p.theta = p.at_rest + s.raise_step;
+    pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, p.rest, log));
+    if (p.theta > s.raise_max + 1e-9) p.phase = Progress::Done;
+  };
+  if (p.phase == Progress::Lowering) {
+    const Stage st = runner.run(*pipe, p.theta, false, k);
+    p.stages.push_back(st);
+    if (st.outcome == Outcome::Stopped) {
+      r.theta_r_lo = p.theta;
+      r.theta_r_hi = p.flowing_theta;
+      p.rest = pipe->engine->state();
+      if (s.bisections > 0 && r.theta_r_hi > r.theta_r_lo) p.phase = Progress::Bisecting; else start_raising();
+    } else {
+      p.flowing = pipe->engine->state();
+      p.flowing_theta = p.theta;
+      const double next = next_angle(p.theta, s);
+      if (next < s.theta_end - 1e-9) {
+        log << "the flow did not stop above theta_end = " << s.theta_end << ": no theta_r\n";
+        p.phase = Progress::Done;
+      }
+      p.theta = next;
+    }
+  } else if (p.phase == Progress::Bisecting) {
+    const double mid = 0.5 * (r.theta_r_lo + r.theta_r_hi);
+    Pipeline trial = make_pipeline(c, setup, p.flowing, log);
+    const Stage st = runner.run(trial, mid, false, k);
+    p.stages.push_back(st);
+    if (st.outcome == Outcome::Stopped) {
+      r.theta_r_lo = mid;
+      p.rest = trial.engine->state();
+    } else {
+      r.theta_r_hi = mid;
+      p.flowing = trial.engine->state();
+    }
+    if (++p.bisection == s.bisections) start_raising();
+  } else if (p.phase == Progress::Raising) {
+    const Stage st = runner.run(*pipe, p.theta, true, k);
+    p.stages.push_back(st);
+    if (st.outcome == Outcome::Started) {
+      r.theta_m_lo = p.at_rest;
+      r.theta_m_hi = p.theta;
+      p.phase = Progress::Done;
+    } else {
+      p.at_rest = p.theta;
+      p.theta += s.raise_step;
+      if (p.theta > s.raise_max + 1e-9) p.phase = Progress::Done;
+    }
+  }
+  p.current = pipe ? pipe->engine->state() : EngineState{};
+}
+
+// The output from the stage files and the summary, written atomically; the stage files go.
+void assemble(const RunConfig& c, Progress& p) {
+  write_atomically(c.output, [&](const std::string& tmp) {
+    Hdf5File out(tmp);
+    out.attribute("/", "repose_version", build_info().version);
+    out.attribute("/", "git_hash", build_info().git_hash);
+    out.attribute("/", "config", c.text);
+    out.attribute("/", "units", "reduced: d = m = g = 1");
+    for (std::size_t k = 0; k < p.stages.size(); ++k) out.copy_from(stage_file(c, int(k)), stage_group(int(k)));
+    std::vector<double> theta, outcome, ke;
+    for (const Stage& st : p.stages) {
+      theta.push_back(st.theta);
+      outcome.push_back(double(int(st.outcome)));
+      ke.push_back(st.ke_mean);
+    }
+    const hsize_t n = theta.size();
+    const SweepResult& r = p.result;
+    out.write("/sweep/theta", theta, {n});
+    out.write("/sweep/outcome", outcome, {n});  // 0 steady, 1 stopped, 2 started, 3 window limit
+    out.write("/sweep/ke_mean", ke, {n});
+    out.attribute("/sweep", "theta_r_lo", r.theta_r_lo);
+    out.attribute("/sweep", "theta_r_hi", r.theta_r_hi);
+    out.attribute("/sweep", "theta_m_lo", r.theta_m_lo);
+    out.attribute("/sweep", "theta_m_hi", r.theta_m_hi);
+    out.attribute("/sweep", "ke_stop", c.sweep.ke_stop);
+    out.close();
+  });
+  for (std::size_t k = 0; k < p.stages.size(); ++k) std::remove(stage_file(c, int(k)).c_str());
+  p.result.stages = int(p.stages.size());
+}
+
 }  // namespace
 
-SweepResult run_sweep(const RunConfig& c, std::ostream& log) {
+SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
   const SweepSpec& s = c.sweep;
   log << format(build_info()) << "\n" << describe(c) << "\n"
       << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
@@ -131,87 +289,36 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log) {
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
       << s.steady_tolerance << ", stopped below KE/N = " << s.ke_stop << "; theta_r refined by " << s.bisections
       << " bisections; theta_m by raising in steps of " << s.raise_step << " up to " << s.raise_max
-      << " until KE/N > " << s.ke_start << "\n";
+      << " until KE/N > " << s.ke_start << "; a checkpoint after every stage (" << c.checkpoint << ")\n";
   const Scene scene = make_scene(c, log);
   EngineSetup setup = c.setup;
   setup.box = scene.box;
   setup.walls = scene.walls(setup.params);
-
-  const std::string tmp = c.output + ".tmp." + std::to_string(::getpid());
-  SweepResult result;
-  try {
-    Hdf5File out(tmp);
-    out.attribute("/", "repose_version", build_info().version);
-    out.attribute("/", "git_hash", build_info().git_hash);
-    out.attribute("/", "config", c.text);
-    out.attribute("/", "units", "reduced: d = m = g = 1");
-    StageRunner runner(c, out, log);
-
-    Pipeline pipe = make_pipeline(c, setup, scene.particles, log);
-    EngineState flowing, rest;
-    double flowing_theta = s.theta_start;
-    bool stopped = false;
-    for (double theta = s.theta_start; theta >= s.theta_end - 1e-9; theta = next_angle(theta, s)) {
-      const Stage st = runner.run(pipe, theta, false);
-      if (st.outcome == Outcome::Stopped) {
-        result.theta_r_lo = theta;
-        result.theta_r_hi = flowing_theta;
-        rest = pipe.engine->state();
-        stopped = true;
-        break;
-      }
-      flowing = pipe.engine->state();
-      flowing_theta = theta;
+  StageRunner runner(c, log);
+  Progress p;
+  std::unique_ptr<Pipeline> pipe;
+  if (resume) {
+    p = load(c);
+    if (p.phase == Progress::Done && std::ifstream(c.output)) {
+      log << "the sweep in " << c.checkpoint << " had finished; its output is " << c.output << "\n";
+      p.result.stages = int(p.stages.size());
+      return p.result;
     }
-    if (stopped && result.theta_r_hi > result.theta_r_lo) {
-      for (int b = 0; b < s.bisections; ++b) {
-        const double mid = 0.5 * (result.theta_r_lo + result.theta_r_hi);
-        Pipeline trial = make_pipeline(c, setup, flowing, log);
-        if (runner.run(trial, mid, false).outcome == Outcome::Stopped) {
-          result.theta_r_lo = mid;
-          rest = trial.engine->state();
-        } else {
-          result.theta_r_hi = mid;
-          flowing = trial.engine->state();
-        }
-      }
-    }
-    if (stopped) {
-      Pipeline pile = make_pipeline(c, setup, rest, log);
-      double at_rest = result.theta_r_lo;
-      for (double theta = at_rest + s.raise_step; theta <= s.raise_max + 1e-9; theta += s.raise_step) {
-        if (runner.run(pile, theta, true).outcome == Outcome::Started) {
-          result.theta_m_lo = at_rest;
-          result.theta_m_hi = theta;
-          break;
-        }
-        at_rest = theta;
-      }
-    } else {
-      log << "the flow did not stop above theta_end = " << s.theta_end << ": no theta_r\n";
-    }
-    std::vector<double> theta, outcome, ke;
-    for (const Stage& st : runner.stages()) {
-      theta.push_back(st.theta);
-      outcome.push_back(double(int(st.outcome)));
-      ke.push_back(st.ke_mean);
-    }
-    const hsize_t n = theta.size();
-    out.write("/sweep/theta", theta, {n});
-    out.write("/sweep/outcome", outcome, {n});  // 0 steady, 1 stopped, 2 started, 3 window limit
-    out.write("/sweep/ke_mean", ke, {n});
-    out.attribute("/sweep", "theta_r_lo", result.theta_r_lo);
-    out.attribute("/sweep", "theta_r_hi", result.theta_r_hi);
-    out.attribute("/sweep", "theta_m_lo", result.theta_m_lo);
-    out.attribute("/sweep", "theta_m_hi", result.theta_m_hi);
-    out.attribute("/sweep", "ke_stop", s.ke_stop);
-    result.stages = int(n);
-    out.close();
-  } catch (...) {
-    std::rename(tmp.c_str(), (c.output + ".partial").c_str());
-    throw;
+    for (std::size_t k = 0; k < p.stages.size(); ++k)
+      if (!std::ifstream(stage_file(c, int(k))))
+        throw std::runtime_error(stage_file(c, int(k)) + ": a completed stage's file is missing; the sweep cannot resume");
+    if (p.phase != Progress::Done && p.phase != Progress::Bisecting) pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, p.current, log));
+    log << "resumed from " << c.checkpoint << " after " << p.stages.size() << " stages\n";
+  } else {
+    p.theta = p.flowing_theta = s.theta_start;
+    pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene.particles, log));
   }
-  if (std::rename(tmp.c_str(), c.output.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + c.output);
+  while (p.phase != Progress::Done) {
+    next_stage(c, setup, runner, pipe, p, log);
+    save(c, scene, p);
+  }
+  assemble(c, p);
+  const SweepResult& result = p.result;
   log << std::fixed << std::setprecision(3) << "theta_r in [" << result.theta_r_lo << ", " << result.theta_r_hi << "] deg";
   if (result.theta_m_hi > 0) log << ", theta_m in (" << result.theta_m_lo << ", " << result.theta_m_hi << "] deg";
   log << "; wrote " << c.output << "\n";

@@ -18,9 +18,12 @@ struct SweepResult {
   int stages = 0;
 };
 
-// Runs the whole protocol; writes c.output (atomically: OUTPUT.partial on failure) with a group
-// per stage (/sweep/stage_K: thermo, analysis, its windows' cumulative analysis, outcome).
-// The protocol's parameters are c.sweep ([sweep] in the configuration).
-SweepResult run_sweep(const RunConfig& c, std::ostream& log);
+// Runs the whole protocol; writes c.output (atomically, at the end) with a group per stage
+// (/sweep/stage_K: thermo, analysis, its windows' cumulative analysis, outcome). The protocol's
+// parameters are c.sweep ([sweep] in the configuration). Each stage goes to its own file
+// (OUTPUT.stage_K.h5, written atomically when it ends) and after each stage the checkpoint
+// c.checkpoint holds where the protocol stands and the engine states it continues from; resume:
+// a killed sweep goes on from its last completed stage, with the same result bit for bit.
+SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume = false);
 
 }  // namespace repose

@@ -55,10 +55,10 @@ int run_command(const std::string& config, const std::vector<std::string>& overr
   return guarded([&] { repose::run_simulation(repose::load_config(config, overrides), std::cout, resume); });
 }
 
-int sweep_command(const std::string& config, const std::vector<std::string>& overrides) {
+int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume) {
   return guarded([&] {
     if (repose::mpi_world().size > 1) throw repose::ConfigError(config + ": `repose sweep` runs on one process; start it without mpirun");
-    repose::run_sweep(repose::load_config(config, overrides), std::cout);
+    repose::run_sweep(repose::load_config(config, overrides), std::cout, resume);
   });
 }
 
@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   auto* sweep = app.add_subcommand("sweep", "the paper's protocol: lower theta stage by stage to the stop angle theta_r, then raise it to theta_m ([sweep] keys, docs/config.md)");
   sweep->add_option("config", config, "configuration file")->required()->check(CLI::ExistingFile);
   sweep->add_option("--set", overrides, "override a key, e.g. --set sweep.step=0.25 (repeatable)");
+  sweep->add_flag("--resume", resume, "continue an interrupted sweep from its last completed stage (output.checkpoint), bit for bit");
 
   auto* info = app.add_subcommand("info", "print what this build contains");
   (void)info;
@@ -110,7 +111,7 @@ int main(int argc, char** argv) {
     int code = 0;
     {
       Kokkos::ScopeGuard kokkos(argc, argv);
-      code = app.got_subcommand(run) ? run_command(config, overrides, resume) : sweep_command(config, overrides);
+      code = app.got_subcommand(run) ? run_command(config, overrides, resume) : sweep_command(config, overrides, resume);
     }
     return mpi.finish(code);
   }

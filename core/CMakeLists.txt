@@ -8,6 +8,7 @@ add_library(repose_core
   GasScene.cpp
   HardSphereSystem.cpp
   Hdf5File.cpp
+  ImpactScene.cpp
   Hdf5Reader.cpp
   LammpsData.cpp
   MakeEngine.cpp

@@ -26,34 +26,34 @@ void unflat3(const Hdf5Reader& in, const std::string& name, const HostParticles:
 }
 
 
-void write_particles(Hdf5File& out, const HostParticles& p) {
+void write_particles(Hdf5File& out, const std::string& at, const HostParticles& p) {
   const hsize_t n = hsize_t(p.n);
-  out.write("/engine/x", flat3(p.x), {n, 3});
-  out.write("/engine/v", flat3(p.v), {n, 3});
-  out.write("/engine/omega", flat3(p.omega), {n, 3});
-  out.write("/engine/f", flat3(p.f), {n, 3});
-  out.write("/engine/torque", flat3(p.torque), {n, 3});
-  out.write("/engine/x_build", flat3(p.x_build), {n, 3});
+  out.write(at + "/x", flat3(p.x), {n, 3});
+  out.write(at + "/v", flat3(p.v), {n, 3});
+  out.write(at + "/omega", flat3(p.omega), {n, 3});
+  out.write(at + "/f", flat3(p.f), {n, 3});
+  out.write(at + "/torque", flat3(p.torque), {n, 3});
+  out.write(at + "/x_build", flat3(p.x_build), {n, 3});
   std::vector<std::int64_t> image(2 * n), gid(n), flag(n);
   std::vector<double> radius(n), mass(n);
   for (int i = 0; i < p.n; ++i) {
     image[2 * i] = p.image(i, 0); image[2 * i + 1] = p.image(i, 1);
     gid[i] = p.gid(i); flag[i] = p.flag(i); radius[i] = p.radius(i); mass[i] = p.mass(i);
   }
-  out.write("/engine/image", image, {n, 2});
-  out.write("/engine/gid", gid, {n});
-  out.write("/engine/flag", flag, {n});
-  out.write("/engine/radius", radius, {n});
-  out.write("/engine/mass", mass, {n});
+  out.write(at + "/image", image, {n, 2});
+  out.write(at + "/gid", gid, {n});
+  out.write(at + "/flag", flag, {n});
+  out.write(at + "/radius", radius, {n});
+  out.write(at + "/mass", mass, {n});
 }
 
-HostParticles read_particles(const Hdf5Reader& in) {
-  const auto gid = in.integers("/engine/gid");
+HostParticles read_particles(const Hdf5Reader& in, const std::string& at) {
+  const auto gid = in.integers(at + "/gid");
   HostParticles p(int(gid.size()));
-  unflat3(in, "/engine/x", p.x); unflat3(in, "/engine/v", p.v); unflat3(in, "/engine/omega", p.omega);
-  unflat3(in, "/engine/f", p.f); unflat3(in, "/engine/torque", p.torque); unflat3(in, "/engine/x_build", p.x_build);
-  const auto image = in.integers("/engine/image"), flag = in.integers("/engine/flag");
-  const auto radius = in.doubles("/engine/radius"), mass = in.doubles("/engine/mass");
+  unflat3(in, at + "/x", p.x); unflat3(in, at + "/v", p.v); unflat3(in, at + "/omega", p.omega);
+  unflat3(in, at + "/f", p.f); unflat3(in, at + "/torque", p.torque); unflat3(in, at + "/x_build", p.x_build);
+  const auto image = in.integers(at + "/image"), flag = in.integers(at + "/flag");
+  const auto radius = in.doubles(at + "/radius"), mass = in.doubles(at + "/mass");
   if (image.size() != 2 * gid.size() || flag.size() != gid.size() || radius.size() != gid.size() || mass.size() != gid.size())
     throw std::runtime_error(in.path() + ": the particle arrays disagree in length");
   for (int i = 0; i < p.n; ++i) {
@@ -65,23 +65,46 @@ HostParticles read_particles(const Hdf5Reader& in) {
 
 }  // namespace
 
+void write_engine_state(Hdf5File& out, const std::string& at, const EngineState& s) {
+  write_particles(out, at, s.particles);
+  const hsize_t n = hsize_t(s.particles.n);
+  out.write(at + "/counters", std::vector<std::int64_t>{s.step, s.builds}, {2});
+  out.write(at + "/dissipated", s.dissipated, {n, 3});
+  out.write(at + "/elastic", s.elastic, {n, 2});
+  out.write(at + "/contacts", s.contacts, {n, 3});
+  out.write(at + "/max_overlap", s.max_overlap, {n});
+  out.write(at + "/wall_shear", s.wall_shear, {hsize_t(s.wall_shear.size())});
+  out.write(at + "/history_pairs", s.history_pairs, {hsize_t(s.history_pairs.size() / 2), 2});
+  out.write(at + "/history_shear", s.history_shear, {hsize_t(s.history_shear.size() / 3), 3});
+  out.write(at + "/last_collision", s.last_collision, {hsize_t(s.last_collision.size())});
+  out.write(at + "/grid", s.grid, {hsize_t(s.grid.size())});
+  out.write(at + "/hybrid", s.hybrid, {hsize_t(s.hybrid.size())});
+}
+
+EngineState read_engine_state(const Hdf5Reader& in, const std::string& at) {
+  EngineState s;
+  s.particles = read_particles(in, at);
+  const auto counters = in.integers(at + "/counters");
+  if (counters.size() != 2) throw std::runtime_error(in.path() + ": " + at + "/counters has the wrong size");
+  s.step = counters[0];
+  s.builds = int(counters[1]);
+  s.dissipated = in.doubles(at + "/dissipated");
+  s.elastic = in.doubles(at + "/elastic");
+  s.contacts = in.doubles(at + "/contacts");
+  s.max_overlap = in.doubles(at + "/max_overlap");
+  s.wall_shear = in.doubles(at + "/wall_shear");
+  s.history_pairs = in.integers(at + "/history_pairs");
+  s.history_shear = in.doubles(at + "/history_shear");
+  if (in.has(at + "/last_collision")) s.last_collision = in.doubles(at + "/last_collision");
+  if (in.has(at + "/grid")) s.grid = in.doubles(at + "/grid");
+  if (in.has(at + "/hybrid")) s.hybrid = in.doubles(at + "/hybrid");
+  return s;
+}
+
 void write_checkpoint(const std::string& path, const Checkpoint& c, const std::function<void(Hdf5File&)>& extra) {
   write_atomically(path, [&](const std::string& tmp) {
     Hdf5File out(tmp, checkpoint_userblock);
-    const EngineState& s = c.state;
-    write_particles(out, s.particles);
-    const hsize_t n = hsize_t(s.particles.n);
-    out.write("/engine/counters", std::vector<std::int64_t>{s.step, s.builds}, {2});
-    out.write("/engine/dissipated", s.dissipated, {n, 3});
-    out.write("/engine/elastic", s.elastic, {n, 2});
-    out.write("/engine/contacts", s.contacts, {n, 3});
-    out.write("/engine/max_overlap", s.max_overlap, {n});
-    out.write("/engine/wall_shear", s.wall_shear, {hsize_t(s.wall_shear.size())});
-    out.write("/engine/history_pairs", s.history_pairs, {hsize_t(s.history_pairs.size() / 2), 2});
-    out.write("/engine/history_shear", s.history_shear, {hsize_t(s.history_shear.size() / 3), 3});
-    out.write("/engine/last_collision", s.last_collision, {hsize_t(s.last_collision.size())});
-    out.write("/engine/grid", s.grid, {hsize_t(s.grid.size())});
-    out.write("/engine/hybrid", s.hybrid, {hsize_t(s.hybrid.size())});
+    write_engine_state(out, "/engine", c.state);
     std::vector<double> rows;
     for (const auto& r : c.thermo) rows.insert(rows.end(), r.begin(), r.end());
     out.write("/thermo_rows", rows, {hsize_t(c.thermo.size()), hsize_t(c.thermo.empty() ? 0 : c.thermo[0].size())});
@@ -102,22 +125,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   const Hdf5Reader in(path);
   Checkpoint c;
   c.config = in.attribute("/", "config");
-  EngineState& s = c.state;
-  s.particles = read_particles(in);
-  const auto counters = in.integers("/engine/counters");
-  if (counters.size() != 2) throw std::runtime_error(path + ": /engine/counters has the wrong size");
-  s.step = counters[0];
-  s.builds = int(counters[1]);
-  s.dissipated = in.doubles("/engine/dissipated");
-  s.elastic = in.doubles("/engine/elastic");
-  s.contacts = in.doubles("/engine/contacts");
-  s.max_overlap = in.doubles("/engine/max_overlap");
-  s.wall_shear = in.doubles("/engine/wall_shear");
-  s.history_pairs = in.integers("/engine/history_pairs");
-  s.history_shear = in.doubles("/engine/history_shear");
-  if (in.has("/engine/last_collision")) s.last_collision = in.doubles("/engine/last_collision");
-  if (in.has("/engine/grid")) s.grid = in.doubles("/engine/grid");
-  if (in.has("/engine/hybrid")) s.hybrid = in.doubles("/engine/hybrid");
+  c.state = read_engine_state(in, "/engine");
   const auto shape = in.shape("/thermo_rows");
   const auto rows = in.doubles("/thermo_rows");
   for (hsize_t r = 0; shape.size() == 2 && r < shape[0]; ++r)

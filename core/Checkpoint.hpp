@@ -26,6 +26,10 @@ struct Checkpoint {
   std::vector<std::vector<double>> thermo;  // the /thermo rows written so far
 };
 
+// One engine state under the group `at` (a checkpoint's own is "/engine"; a sweep keeps more).
+void write_engine_state(Hdf5File& out, const std::string& at, const EngineState& s);
+EngineState read_engine_state(const Hdf5Reader& in, const std::string& at);
+
 void write_checkpoint(const std::string& path, const Checkpoint& c, const std::function<void(Hdf5File&)>& extra = {});
 
 // Throws std::runtime_error naming the file and what is wrong with it. What the writer's `extra`

@@ -72,6 +72,16 @@ hid_t Hdf5File::ensure_parent(const std::string& path) {
   return file_;
 }
 
+void Hdf5File::copy_from(const std::string& source, const std::string& object) {
+  const hid_t src = H5Fopen(source.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (src < 0) throw std::runtime_error(source + ": cannot open HDF5 file");
+  const std::string path = full(object);
+  ensure_parent(path);
+  const herr_t rc = H5Ocopy(src, object.c_str(), file_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  H5Fclose(src);
+  if (rc < 0) throw std::runtime_error(source + ": cannot copy " + object);
+}
+
 void Hdf5File::append(const std::string& relative, double value) { append_frame(relative, std::vector<double>{value}, {}); }
 
 template <class T>

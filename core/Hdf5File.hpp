@@ -48,6 +48,8 @@ class Hdf5File {
   void attribute(const std::string& object, const std::string& name, const std::vector<std::string>& values);
   void attribute(const std::string& object, const std::string& name, const std::vector<std::int64_t>& values);
   void group(const std::string& path);  // creates it (and its parents) if absent
+  // Copies `object` (a group with all below it) of the closed HDF5 file `source` to the same path here.
+  void copy_from(const std::string& source, const std::string& object);
   // Every path given to this file from now on is taken relative to `prefix` ("" for the root):
   // lets one writer (an observer) fill several groups (a sweep's stages).
   void set_prefix(const std::string& prefix) { prefix_ = prefix; }

@@ -5,6 +5,7 @@
 #include "core/BuildInfo.hpp"
 #include "core/ExecutionSpaces.hpp"
 #include "core/GasScene.hpp"
+#include "core/ImpactScene.hpp"
 #include "core/LammpsData.hpp"
 
 namespace repose {
@@ -15,6 +16,12 @@ Scene make_scene(const RunConfig& c, std::ostream& log) {
     s.has_floor = !std::isnan(c.floor_z);
     s.floor_z = c.floor_z;
     log << "scene: " << s.particles.n << " spheres (" << s.n_base << " frozen) from " << c.data_file << "\n";
+    return s;
+  }
+  if (c.scene_kind == "impact") {
+    Scene s = build_impact(c.impact);
+    log << "scene: " << (c.impact.wall ? "a sphere onto a flat wall" : "two spheres") << " of radius " << c.impact.radius
+        << " at relative speed " << c.impact.speed << ", " << c.impact.angle_deg << " deg from the normal\n";
     return s;
   }
   if (c.scene_kind == "gas") {

@@ -80,6 +80,43 @@ void read_gas(ConfigTable& ts, RunConfig& c) {
   c.setup.event_driven.periodic_z = periodic_z;
 }
 
+// [scene] kind = "impact": ImpactSpec (the density is scene.density). The restitution derivation
+// ([contact] restitution) then uses the impact's spheres.
+void read_impact(ConfigTable& ts, RunConfig& c) {
+  const bool impact = c.scene_kind == "impact";
+  for (const char* key : {"radius", "speed", "angle", "target"})
+    if (!impact && ts.has(key)) ts.fail(key, "is only for kind = 'impact'");
+  if (!impact) return;
+  ImpactSpec& s = c.impact;
+  ts.get("radius", s.radius, 1e-300, 1e300);
+  ts.get("speed", s.speed, 0, 1e300);
+  ts.get("angle", s.angle_deg, 0, 89.999);
+  std::string target = "sphere";
+  ts.choice("target", target, {"sphere", "wall"});
+  s.wall = target == "wall";
+  s.density = c.chute.density;
+  c.chute.radius_min = c.chute.radius_max = s.radius;
+}
+
+// SI units have no natural scale: every scale the reduced defaults would set must be given.
+void require_scales(const ConfigDocument& doc, const RunConfig& c) {
+  if (c.units != "si") return;
+  if (c.scene_kind == "chute" || c.scene_kind == "gas")
+    doc.table("scene").fail("kind", "builds its scene in reduced units (diameters); with units.system = 'si' use "
+                                    "'impact' or 'lammps_data'");
+  const std::pair<const char*, const char*> needed[] = {
+      {"scene", "density"}, {"contact", "kn"}, {"gravity", "g"}, {"run", "dt"}, {"run", "skin"}};
+  for (const auto& [table, key] : needed)
+    if (!doc.table(table).has(key))
+      throw ConfigError(c.source + ": key '" + table + "." + key + "' must be given with units.system = 'si' "
+                        "(its default is in reduced units)");
+  const ConfigTable contact = doc.table("contact");
+  if (!contact.has("gamma_n") && !contact.has("restitution"))
+    throw ConfigError(c.source + ": key 'contact.gamma_n' or 'contact.restitution' must be given with units.system = 'si'");
+  if (c.scene_kind == "impact" && !doc.table("scene").has("radius"))
+    throw ConfigError(c.source + ": key 'scene.radius' must be given with units.system = 'si'");
+}
+
 // [engine] kind and the event-driven collision rule, [collision].
 void read_engine(const ConfigDocument& doc, RunConfig& c) {
   EngineSetup& s = c.setup;
@@ -145,14 +182,13 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   c.text = doc.effective_text();
   c.trajectory_text = doc.effective_text(resumable_keys);
 
-  std::string units = "reduced";
   ConfigTable tu = doc.table("units");
-  tu.choice("system", units, {"reduced"});
+  tu.choice("system", c.units, {"reduced", "si"});
   tu.reject_unknown();
 
   ConfigTable ts = doc.table("scene");
   std::string preset = "custom";
-  ts.choice("kind", c.scene_kind, {"chute", "lammps_data", "gas"});
+  ts.choice("kind", c.scene_kind, {"chute", "lammps_data", "gas", "impact"});
   ts.choice("preset", preset, {"custom", "paper", "paper_large"});
   if (preset == "paper") { c.chute.lx = 20; c.chute.ly = 10; c.chute.n_flowing = 8000; }
   if (preset == "paper_large") { c.chute.lx = 100; c.chute.ly = 40; c.chute.n_flowing = 160000; }
@@ -171,6 +207,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ts.get("floor", c.chute.floor);
   ts.get("floor_z", c.floor_z);
   read_gas(ts, c);
+  read_impact(ts, c);
   if (c.chute.radius_max < c.chute.radius_min) ts.fail("radius_max", "must be >= radius_min");
   if (c.scene_kind == "lammps_data") ts.require("data_file");
   if (c.scene_kind == "chute" && !std::isnan(c.floor_z)) ts.fail("floor_z", "is only for kind = 'lammps_data' (a chute places its floor itself)");
@@ -248,6 +285,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
                                  " (give both, or neither: the grid is then chosen from the rank count)");
   }
   tp.reject_unknown();
+  require_scales(doc, c);
   return c;
 }
 
@@ -264,9 +302,6 @@ std::string describe_engine(const RunConfig& c) {
   const auto& s = c.setup;
   const HardSphereRule& r = s.event_driven.rule;
   std::ostringstream o;
-  if (c.scene_kind == "gas")
-    o << "\nscene: gas, " << 4 * c.gas.cells * c.gas.cells * c.gas.cells << " spheres (d = 1, m = 1) on an fcc lattice, phi = "
-      << c.gas.phi << ", T = " << c.gas.temperature << (c.gas.walls ? ", flat walls at z = 0 and L" : ", periodic in z");
   o << "\nengine: " << s.engine;
   if (s.engine == "soft") return o.str() + " (soft-sphere DEM; the contact law below)";
   if (s.engine == "hybrid") {
@@ -292,7 +327,8 @@ std::string describe(const RunConfig& c) {
   const auto& s = c.setup;
   const auto& p = s.params;
   std::ostringstream o;
-  o << "units: reduced (diameter d = 1 of a mean flowing sphere, mass m = 1, g = 1, tau = sqrt(d/g))\n"
+  o << (c.units == "si" ? std::string("units: SI (m, kg, s, N); every scale given in the configuration\n")
+                        : std::string("units: reduced (diameter d = 1 of a mean flowing sphere, mass m = 1, g = 1, tau = sqrt(d/g))\n"))
     << "scene: " << c.scene_kind;
   if (c.scene_kind == "chute")
     o << ", Lx = " << c.chute.lx << ", Ly = " << c.chute.ly << ", N flowing = " << c.chute.n_flowing
@@ -300,7 +336,14 @@ std::string describe(const RunConfig& c) {
       << "\n  base: frozen spheres (diameter ratio " << c.chute.base_ratio << ") cut as a " << c.chute.base_band
       << "-radius band below the top of a poured, settled bed (docs/physics.md)"
       << (c.chute.floor ? "; a flat backstop wall under the band" : "; no backstop wall");
-  else
+  else if (c.scene_kind == "gas")
+    o << ", " << 4 * c.gas.cells * c.gas.cells * c.gas.cells << " spheres (d = 1, m = 1) on an fcc lattice, phi = "
+      << c.gas.phi << ", T = " << c.gas.temperature << (c.gas.walls ? ", flat walls at z = 0 and L" : ", periodic in z");
+  else if (c.scene_kind == "impact")
+    o << ": " << (c.impact.wall ? "a sphere onto the wall z = 0" : "two equal spheres") << ", radius " << c.impact.radius
+      << ", density " << c.impact.density << ", relative speed " << c.impact.speed << " at " << c.impact.angle_deg
+      << " deg from the line of centres, starting 0.1 radius apart";
+  else if (c.scene_kind == "lammps_data")
     o << " from " << c.data_file << " (type 1 flowing, 2 frozen; shear history starts at zero)"
       << (std::isnan(c.floor_z) ? "; no floor wall" : "; floor wall at z = " + std::to_string(c.floor_z));
   o << "\ncontact: " << s.normal_model << (s.friction ? " with Cundall-Strack friction" : ", frictionless")

@@ -11,6 +11,7 @@
 #include "analysis/SweepSpec.hpp"
 #include "core/ChuteScene.hpp"
 #include "core/GasScene.hpp"
+#include "core/ImpactScene.hpp"
 #include "core/ConfigReader.hpp"
 #include "core/EngineSetup.hpp"
 
@@ -25,6 +26,8 @@ struct RunConfig {
   double floor_z = std::numeric_limits<double>::quiet_NaN();  // lammps_data: a floor wall here, if set
   ChuteSpec chute;
   GasSpec gas;                // scene.kind = "gas"
+  ImpactSpec impact;          // scene.kind = "impact"
+  std::string units = "reduced";  // "reduced" (d = m = g = 1) or "si" (m, kg, s; no defaults for the scales)
   EngineSetup setup;
   double restitution = 0;     // > 0: gamma_n derived from it (see docs/physics.md)
   long steps = 10000;

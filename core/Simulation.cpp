@@ -187,7 +187,7 @@ void write_attributes(Hdf5File& out, const RunConfig& c, const Engine& engine) {
   out.attribute("/", "execution_space", engine.description());
   out.attribute("/", "mpi", b.mpi_library);
   out.attribute("/", "config", c.text);
-  out.attribute("/", "units", "reduced: d = m = g = 1");
+  out.attribute("/", "units", c.units == "si" ? "SI: m, kg, s" : "reduced: d = m = g = 1");
   out.attribute("/", "host_threads", double(Kokkos::DefaultHostExecutionSpace().concurrency()));
   out.attribute("/", "mpi_ranks", double(mpi_world().size));
 }

@@ -64,5 +64,9 @@ set_tests_properties(test_event_driven_run PROPERTIES LABELS cli)
 add_test(NAME test_hybrid_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hybrid_run.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_hybrid_run PROPERTIES LABELS cli)
 
+# A binary impact in SI units against the closed forms; SI without its scales is refused.
+add_test(NAME test_impact_si COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_impact_si.sh $<TARGET_FILE:repose> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(test_impact_si PROPERTIES LABELS cli)
+
 add_test(NAME test_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_sweep PROPERTIES LABELS cli)

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Asserts that two Repose outputs hold the same datasets with the same values: bit for bit,
-except the depth profiles (summed with atomics), to 1e-12. Used by the restart tests.
+except the depth profiles (summed with atomics, wherever they are), to 1e-12. Used by the restart tests.
 Usage: same_outputs.py A.h5 B.h5 [WHAT]   (WHAT names the comparison in the message)"""
 import sys
 
@@ -14,7 +14,7 @@ a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else No
 for n in names:
     x, y = a[n][()], b[n][()]
     assert x.shape == y.shape, (n, x.shape, y.shape)
-    if n.startswith("analysis/profiles"):
+    if "analysis/profiles" in n:  # (also a sweep stage's)
         assert np.allclose(x, y, rtol=1e-12, atol=1e-14), n
     else:
         assert np.array_equal(x, y), (n, np.abs(x - y).max())

@@ -33,7 +33,8 @@ ke_start = 1e-2
 [output]
 file = "$tmp/sweep.h5"
 TOML
-OMP_NUM_THREADS=2 OMP_PROC_BIND=false "$repose" sweep "$tmp/sweep.toml" > "$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
+export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
+"$repose" sweep "$tmp/sweep.toml" > "$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
 grep "theta_r in" "$tmp/log"
 /usr/bin/python3 - "$tmp/sweep.h5" <<'PY'
 import sys, h5py, numpy as np
@@ -61,3 +62,19 @@ for fig in sweep_kinetic_energy tau_c; do
   [[ -s $tmp/plots/sweep_$fig.png && -s $tmp/plots/sweep_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
 done
 grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"; cat "$tmp/plots/sweep_tau_c.txt"; exit 1; }
+
+# Killed with SIGKILL during a stage (three times, at random moments after its first checkpoint)
+# and resumed each time, the sweep ends with the uninterrupted sweep's output, bit for bit.
+"$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" > "$tmp/killed.log" 2>&1 &
+pid=$!
+for kill in 1 2 3; do
+  for _ in $(seq 6000); do [[ -e $tmp/killed.h5.checkpoint ]] && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+  sleep "$((RANDOM % 3)).$((RANDOM % 10))"
+  kill -9 $pid 2>/dev/null || true
+  wait $pid 2>/dev/null && { echo "the sweep finished before kill $kill; make it longer"; exit 1; }
+  "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 &
+  pid=$!
+done
+wait $pid || { echo "the last resume failed"; tail -5 "$tmp/killed.log"; exit 1; }
+grep -q "resumed from" "$tmp/killed.log" || { echo "no resume logged"; exit 1; }
+/usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/sweep.h5" "$tmp/killed.h5" "identical to the uninterrupted sweep"

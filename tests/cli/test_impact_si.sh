@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# A binary impact in SI units (examples/impact_si.toml): two spheres head-on, a sphere on a wall
+# head-on and at 45 deg; the restitution from the final velocities against the Hooke closed form
+# (0.5% at dt = t_c/50), and on the oblique frictionless wall impact the tangential velocity kept.
+# (Two soft spheres meeting obliquely turn their line of centres during the contact, so there the
+# normal of "the" collision is defined only to about 1%: not a closed-form test.)
+# SI without a scale the reduced defaults would set is refused, naming the key.
+#   test_impact_si.sh REPOSE_BINARY EXAMPLES_DIR
+set -euo pipefail
+repose=$1
+example=$2/impact_si.toml
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+check() {  # check TARGET ANGLE
+  # (without gravity: over the run it would change a wall rebound by 0.5%)
+  "$repose" run "$example" --set output.file=\"$tmp/i.h5\" --set scene.target=\"$1\" --set scene.angle=$2 \
+    --set gravity.g=0.0 > "$tmp/i.log" 2>&1 \
+    || { cat "$tmp/i.log"; exit 1; }
+  grep -q "units: SI" "$tmp/i.log"
+  /usr/bin/python3 - "$tmp/i.h5" "$1" "$2" <<'PY'
+import sys, math, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+target, angle = sys.argv[2], math.radians(float(sys.argv[3]))
+assert f.attrs["units"].startswith(b"SI") if isinstance(f.attrs["units"], bytes) else f.attrs["units"].startswith("SI")
+v = f["particles/final/velocity"][()]
+r, rho, kn, e, speed = 1e-3, 2500.0, 1e4, 0.9, 1.0
+m = 4 / 3 * math.pi * r**3 * rho
+l = math.log(e)
+gamma = -2 * l * math.sqrt(kn / (m / 2) / (math.pi**2 + l * l))  # from e for the pair (the config's rule)
+meff = m if target == "wall" else m / 2
+w = math.sqrt(kn / meff - gamma * gamma / 4)
+e_expected = math.exp(-gamma * math.pi / (2 * w))
+rel = v[0] if target == "wall" else v[1] - v[0]  # relative velocity after (sphere 1 above sphere 0)
+vn_after = rel[2]
+e_measured = vn_after / (speed * math.cos(angle))
+assert abs(e_measured / e_expected - 1) < 5e-3, (target, angle, e_measured, e_expected)
+vt = rel[0] if target == "wall" else -rel[0]
+assert abs(vt - speed * math.sin(angle)) < 1e-12, (vt, speed * math.sin(angle))
+print(f"{target} at {sys.argv[3]} deg: e = {e_measured:.5f} (closed form {e_expected:.5f})")
+PY
+}
+check sphere 0
+check wall 0
+check wall 45
+set +e
+printf '[units]\nsystem = "si"\n[scene]\nkind = "chute"\ndensity = 2500.0\n[contact]\nkn = 1e4\nrestitution = 0.9\n[gravity]\ng = 9.81\n[run]\ndt = 1e-6\nskin = 1e-4\n' > "$tmp/chute_si.toml"
+"$repose" run "$tmp/chute_si.toml" --set output.file=\"$tmp/bad.h5\" > "$tmp/bad.log" 2>&1
+rc1=$?
+sed '/^skin/d' "$example" > "$tmp/noskin.toml"
+"$repose" run "$tmp/noskin.toml" --set output.file=\"$tmp/bad.h5\" > "$tmp/bad2.log" 2>&1
+rc2=$?
+set -e
+[[ $rc1 -eq 2 ]] && grep -q "scene.kind" "$tmp/bad.log" || { echo "chute in SI: $rc1"; cat "$tmp/bad.log"; exit 1; }
+[[ $rc2 -eq 2 ]] && grep -q "run.skin" "$tmp/bad2.log" || { echo "no skin in SI: $rc2"; cat "$tmp/bad2.log"; exit 1; }
+echo "impacts in SI units: ok"
