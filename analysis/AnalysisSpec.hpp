@@ -9,11 +9,12 @@ struct AnalysisSpec {
   bool enabled = true;
   // MSD and velocity autocorrelation, per flowing particle (analysis/DynamicsObserver.hpp).
   int correlate_every = 100;
-  MultipleTauSpec velocity{16, 2, 10, true};      // C(t): block averages (Ramirez et al.)
-  MultipleTauSpec displacement{16, 2, 12, false};  // MSD: decimated, unbiased for diffusion
+  // Both from one store of decimated displacements (analysis/DisplacementCorrelator.hpp):
+  // 4 bytes x 3 components x p x (levels + 1) per particle (960 bytes at these defaults).
+  MultipleTauSpec displacement{8, 2, 9, false};
   // Distinct contact force-force correlation F(t) (analysis/ForceCorrelationObserver.hpp).
   int force_every = 200;
-  MultipleTauSpec force{16, 2, 6, true};
+  MultipleTauSpec force{8, 2, 7, true};
   // P(f) (analysis/ForceDistributionObserver.hpp): f = f_n / <f_n> of the configuration.
   int pf_every = 1000;
   double pf_max = 8.0;

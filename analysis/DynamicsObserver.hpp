@@ -5,6 +5,7 @@
 //   so MSD_x is that of the non-affine displacement: the integral of v_x - u_x(z) over the
 //   sample interval (rectangle rule), u_x(z) the mass-weighted mean of the depth bin at that sample.
 //   C_a(t) = <v_a(t0+t) v_a(t0)> for y and z, and for v_x - u_x(z).
+// Both come from one DisplacementCorrelator (C(t) beyond level 0 from block displacements).
 #include <Kokkos_Core.hpp>
 #include <sstream>
 
@@ -12,7 +13,7 @@
 #include "analysis/DepthBins.hpp"
 #include "analysis/ItemIndex.hpp"
 #include "analysis/Observer.hpp"
-#include "analysis/ParticleCorrelator.hpp"
+#include "analysis/DisplacementCorrelator.hpp"
 
 namespace repose {
 
@@ -24,22 +25,23 @@ class DynamicsObserver final : public Observer<Space> {
   DynamicsObserver(const AnalysisSpec& spec, const SampleView<Space>& first, double dt)
       : every_(spec.correlate_every), dt_sample_(spec.correlate_every * dt), index_(first.p),
         bins_(DepthBins::covering(first.p, spec.bin_width)),
-        msd_(spec.displacement, CorrelationKind::SquareDifference, index_.items, 3),
-        vacf_(spec.velocity, CorrelationKind::Product, index_.items, 3),
+        corr_(spec.displacement, index_.items, 3, dt_sample_),
         origin_("msd_origin", index_.items, 3), msd_signal_("msd_signal", index_.items, 3),
         vacf_signal_("vacf_signal", index_.items, 3), flow_("bin_flow", bins_.count, 2) {}
 
   int every() const override { return every_; }
   std::size_t bytes_per_particle() const override {
-    return msd_.bytes_per_item() + vacf_.bytes_per_item() + sizeof(double) * 3;  // + origins, non-affine x
+    return corr_.bytes_per_item() + sizeof(double) * 3;  // + origins, non-affine x
   }
   std::string name() const override { return "msd+vacf"; }
   std::string describe() const override {
+    const auto& schedule = corr_.schedule();
+    const auto& spec = schedule.spec();
     std::ostringstream o;
     o << "MSD (x non-affine, y, z) and C(t) (v_x - u_x(z), v_y, v_z) of " << index_.items << " flowing particles every "
-      << every_ << " steps; multiple-tau p = " << msd_.schedule().spec().points << ", m = " << msd_.schedule().spec().combine
-      << ", MSD " << msd_.schedule().spec().levels << " levels decimated, C(t) " << vacf_.schedule().spec().levels
-      << " levels " << (vacf_.schedule().spec().average ? "averaged" : "decimated") << "; u_x(z) in bins of " << bins_.width;
+      << every_ << " steps; multiple-tau p = " << spec.points << ", m = " << spec.combine << ", " << spec.levels
+      << " levels (longest lag " << schedule.lag(spec.levels - 1, spec.points - 1) * dt_sample_
+      << "), decimated displacements, C(t) beyond lag p from block displacements; u_x(z) in bins of " << bins_.width;
     return o.str();
   }
 
@@ -47,26 +49,22 @@ class DynamicsObserver final : public Observer<Space> {
     Kokkos::Profiling::pushRegion("repose::DynamicsObserver");
     mean_flow(s);
     signals(s);
-    msd_.push(msd_signal_);
-    vacf_.push(vacf_signal_);
+    corr_.push(msd_signal_, vacf_signal_);
     ++samples_;
     Kokkos::Profiling::popRegion();
   }
 
-  const ParticleCorrelator<Space>& msd() const { return msd_; }
-  const ParticleCorrelator<Space>& vacf() const { return vacf_; }
+  const DisplacementCorrelator<Space>& correlator() const { return corr_; }
   const DepthBins& bins() const { return bins_; }
 
   void save(Hdf5File& out, const std::string& g) const override {
-    msd_.save(out, g + "/msd");
-    vacf_.save(out, g + "/vacf");
+    corr_.save(out, g + "/dynamics");
     out.write(g + "/origin", to_vector(origin_), shape_of(origin_));
     out.write(g + "/bins", bins_.as_vector(), {3});
     out.write(g + "/samples", std::vector<std::int64_t>{samples_}, {1});
   }
   void load(const Hdf5Reader& in, const std::string& g) override {
-    msd_.load(in, g + "/msd");
-    vacf_.load(in, g + "/vacf");
+    corr_.load(in, g + "/dynamics");
     from_vector(origin_, in.doubles(g + "/origin"), in.path() + ": " + g + "/origin");
     bins_ = DepthBins::from_vector(in.doubles(g + "/bins"));
     flow_ = decltype(flow_)("bin_flow", bins_.count, 2);
@@ -74,8 +72,8 @@ class DynamicsObserver final : public Observer<Space> {
   }
 
   void write(Hdf5File& out) override {
-    write_correlator(out, "/analysis/msd", msd_);
-    write_correlator(out, "/analysis/vacf", vacf_);
+    write_correlator(out, "/analysis/msd", corr_.msd_lags(), corr_.msd_origins(), [&](int c) { return corr_.msd(c); });
+    write_correlator(out, "/analysis/vacf", corr_.vacf_lags(), corr_.vacf_origins(), [&](int c) { return corr_.vacf(c); });
   }
 
   // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
@@ -121,20 +119,22 @@ class DynamicsObserver final : public Observer<Space> {
   }
 
  private:
-  void write_correlator(Hdf5File& out, const std::string& group, const ParticleCorrelator<Space>& c) const {
+  template <class Values>
+  void write_correlator(Hdf5File& out, const std::string& group, const std::vector<long>& lags,
+                        const std::vector<double>& origins, Values values) const {
     std::vector<double> t;
-    for (long lag : c.lags()) t.push_back(lag * dt_sample_);
+    for (long lag : lags) t.push_back(lag * dt_sample_);
     const hsize_t n = t.size();
     out.put(group + "/lag_time", t, {n});
-    out.put(group + "/origins", c.origins(), {n});
-    for (int d = 0; d < 3; ++d) out.put(group + "/" + std::string(1, "xyz"[d]), c.values(d), {n});
+    out.put(group + "/origins", origins, {n});
+    for (int d = 0; d < 3; ++d) out.put(group + "/" + std::string(1, "xyz"[d]), values(d), {n});
   }
 
   int every_;
   double dt_sample_;
   ItemIndex<Space> index_;
   DepthBins bins_;
-  ParticleCorrelator<Space> msd_, vacf_;
+  DisplacementCorrelator<Space> corr_;
   Kokkos::View<double**, memory_space> origin_;  // (item, [x non-affine so far, y0, z0])
   Kokkos::View<double**, memory_space> msd_signal_, vacf_signal_;
   Kokkos::View<double**, memory_space> flow_;    // (bin, [mass, x-momentum])

@@ -233,11 +233,11 @@ TYPED_TEST(Analysis, ForceCorrelationMatchesBruteForceBelowPoints) {
   EXPECT_TRUE(decorrelated) << "the test should see contacts change";
 }
 
-TYPED_TEST(Analysis, DisplacementsAndVelocityCorrelationsMatchBruteForceBelowPoints) {
+TYPED_TEST(Analysis, DisplacementsAndVelocityCorrelationsMatchBruteForce) {
   ElasticChute<TypeParam> chute;
   AnalysisSpec spec;
   spec.correlate_every = 10;
-  const int samples = 40;
+  const int samples = 80;
   SampleView<TypeParam> view = chute.advance(spec.correlate_every);
   DynamicsObserver<TypeParam> obs(spec, view, chute.setup.dt);
   const DepthBins bins = obs.bins();
@@ -273,16 +273,37 @@ TYPED_TEST(Analysis, DisplacementsAndVelocityCorrelationsMatchBruteForceBelowPoi
       }
     return sum / n;
   };
-  const auto lags = obs.msd().lags();
+  // C(t) beyond level 0: block velocities from the displacements at multiples of the block B.
+  auto brute_blocks = [&](long lag, long b, int comp) {
+    const long values = long(series.size()) / b;
+    auto velocity = [&](long k, std::int64_t gid) { return (series[k * b].at(gid)[comp] - series[(k - 1) * b].at(gid)[comp]) / (b * dts); };
+    double sum = 0;
+    long n = 0;
+    for (long k = lag / b + 1; k < values; ++k)
+      for (const auto& [gid, now] : series[k * b]) { sum += velocity(k, gid) * velocity(k - lag / b, gid); ++n; }
+    return sum / n;
+  };
+  const auto& corr = obs.correlator();
+  const int p = spec.displacement.points, m = spec.displacement.combine;
+  const auto msd_lags = corr.msd_lags(), vacf_lags = corr.vacf_lags();
+  int blocks_checked = 0;
   for (int c = 0; c < 3; ++c) {
-    const auto msd = obs.msd().values(c), vacf = obs.vacf().values(c);
-    for (std::size_t k = 0; k < lags.size() && lags[k] < 16; ++k) {
-      const double e_msd = brute(lags[k], c, true), e_vacf = brute(lags[k], 3 + c, false);
-      EXPECT_NEAR(msd[k], e_msd, 1e-5 * e_msd + 1e-12) << "MSD " << "xyz"[c] << " lag " << lags[k];
-      EXPECT_NEAR(vacf[k], e_vacf, 1e-5 * brute(0, 3 + c, false)) << "C " << "xyz"[c] << " lag " << lags[k];
+    const auto msd = corr.msd(c), vacf = corr.vacf(c);
+    for (std::size_t k = 0; k < msd_lags.size() && msd_lags[k] < p; ++k) {
+      const double e_msd = brute(msd_lags[k], c, true);
+      EXPECT_NEAR(msd[k], e_msd, 1e-5 * e_msd + 1e-12) << "MSD " << "xyz"[c] << " lag " << msd_lags[k];
+    }
+    const double c0 = brute(0, 3 + c, false);
+    for (std::size_t k = 0; k < vacf_lags.size(); ++k) {
+      long b = 1;
+      for (long lag = vacf_lags[k]; lag >= p; lag /= m) b *= m;
+      const double expected = b == 1 ? brute(vacf_lags[k], 3 + c, false) : brute_blocks(vacf_lags[k], b, c);
+      EXPECT_NEAR(vacf[k], expected, 1e-4 * c0) << "C " << "xyz"[c] << " lag " << vacf_lags[k] << " block " << b;
+      blocks_checked += b > 1;
     }
   }
-  EXPECT_GT(obs.msd().values(2)[15], 1e-7);  // the particles did move
+  EXPECT_GE(blocks_checked, 3 * 6);    // levels 1 (lags 8, 10, 12) and 2 (16 .. 24), 3 (32, 40, 48)
+  EXPECT_GT(corr.msd(2)[p - 1], 1e-7);  // the particles did move
 }
 
 }  // namespace repose::test

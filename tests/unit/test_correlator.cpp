@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "Backends.hpp"
+#include "analysis/AnalysisSpec.hpp"
+#include "analysis/DisplacementCorrelator.hpp"
 #include "analysis/ParticleCorrelator.hpp"
 
 namespace repose::test {
@@ -164,6 +166,86 @@ TYPED_TEST(Correlator, DiffusiveMotionMatchesTheEstimatorsExpectation) {
   const auto values = vacf.values(0);
   EXPECT_NEAR(values[0], 1.0, 0.01);
   for (std::size_t k = 1; k < 16; ++k) EXPECT_NEAR(values[k], 0.0, 0.01);
+}
+
+// Feeds displacements and velocities (one component) to a DisplacementCorrelator, dt_sample = 1.
+template <class Space>
+DisplacementCorrelator<Space> correlate_dynamics(const Series& pos, const Series& vel, const MultipleTauSpec& spec) {
+  const int items = int(pos[0].size());
+  DisplacementCorrelator<Space> c(spec, items, 1, 1.0);
+  typename DisplacementCorrelator<Space>::Signal d("d", items, 1), v("v", items, 1);
+  auto dh = Kokkos::create_mirror_view(d);
+  auto vh = Kokkos::create_mirror_view(v);
+  for (std::size_t t = 0; t < pos.size(); ++t) {
+    for (int i = 0; i < items; ++i) { dh(i, 0) = pos[t][i]; vh(i, 0) = vel[t][i]; }
+    Kokkos::deep_copy(d, dh);
+    Kokkos::deep_copy(v, vh);
+    c.push(d, v);
+  }
+  return c;
+}
+
+// The analysis defaults (p = 8, m = 2) on smooth sampled velocities whose displacement is their
+// rectangle-rule integral: each block velocity is then the mean of the block's samples, so C(t)
+// equals the brute-force correlation of aligned block means, and lies within 1% of C(0) of the
+// plain C(t); the MSD is the decimated estimator.
+TYPED_TEST(Correlator, BlockVelocitiesFromDisplacementsAreBlockMeans) {
+  const Series vel = smooth(4096, 200, 7);
+  Series pos(vel.size(), std::vector<double>(vel[0].size(), 0.0));
+  for (std::size_t t = 1; t < vel.size(); ++t)
+    for (std::size_t i = 0; i < vel[t].size(); ++i) pos[t][i] = pos[t - 1][i] + vel[t - 1][i];
+  const MultipleTauSpec spec = AnalysisSpec{}.displacement;
+  const auto c = correlate_dynamics<TypeParam>(pos, vel, spec);
+  const double scale = brute_force(vel, 0, CorrelationKind::Product);
+  // Means of the blocks [k b, (k + 1) b), correlated over the origins the level sees.
+  auto block_means = [&](long lag, long b) {
+    const long values = long(vel.size()) / b;
+    auto mean = [&](long k, std::size_t i) { return (pos[k * b][i] - pos[(k - 1) * b][i]) / double(b); };
+    double sum = 0;
+    long n = 0;
+    for (long k = lag / b + 1; k < values; ++k)
+      for (std::size_t i = 0; i < vel[0].size(); ++i, ++n) sum += mean(k, i) * mean(k - lag / b, i);
+    return sum / n;
+  };
+  const auto lags = c.vacf_lags();
+  const auto values = c.vacf(0);
+  EXPECT_EQ(lags.back(), (spec.points - 2) * 256);  // the longest block lag, (p - 2) m^(L - 1)
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    const long b = block_of(lags[k], spec);
+    const double exact = b == 1 ? brute_force(vel, lags[k], CorrelationKind::Product) : block_means(lags[k], b);
+    EXPECT_NEAR(values[k], exact, 1e-5 * scale) << "lag " << lags[k];
+    if (lags[k] <= 1024) EXPECT_NEAR(values[k], brute_force(vel, lags[k], CorrelationKind::Product), 1e-2 * scale) << "lag " << lags[k];
+  }
+  const auto msd_lags = c.msd_lags();
+  for (std::size_t k = 0; k < msd_lags.size(); ++k) {
+    const double exact = brute_force_decimated(pos, msd_lags[k], block_of(msd_lags[k], spec), CorrelationKind::SquareDifference);
+    EXPECT_NEAR(c.msd(0)[k], exact, 1e-5 * exact) << "lag " << msd_lags[k];
+  }
+}
+
+// Continuous motion: x = (A / w) sin(w t + phi), v = A cos(w t + phi), phases evenly spread over
+// the items. Exactly, C(t) = A^2 / 2 cos(w t) at level 0, and a block of b samples averages v over
+// its duration, so C = A^2 / 2 cos(w t) sinc^2(w b / 2) there.
+TYPED_TEST(Correlator, BlockVelocitiesOfAHarmonicMotionMatchTheClosedForm) {
+  const int items = 12, samples = 3000;
+  const double a = 1.0, w = 2 * M_PI / 700;
+  Series pos(samples, std::vector<double>(items)), vel = pos;
+  for (int t = 0; t < samples; ++t)
+    for (int i = 0; i < items; ++i) {
+      const double phase = w * t + 2 * M_PI * i / items;
+      pos[t][i] = a / w * std::sin(phase);
+      vel[t][i] = a * std::cos(phase);
+    }
+  const MultipleTauSpec spec{8, 4, 5, false};  // m = 4: wide blocks, a strong sinc
+  const auto c = correlate_dynamics<TypeParam>(pos, vel, spec);
+  const auto lags = c.vacf_lags();
+  const auto values = c.vacf(0);
+  ASSERT_GE(lags.back(), 1000);
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    const double b = double(block_of(lags[k], spec)), x = w * b / 2;
+    const double sinc = b == 1 ? 1.0 : std::sin(x) / x;
+    EXPECT_NEAR(values[k], a * a / 2 * std::cos(w * lags[k]) * sinc * sinc, 1e-5) << "lag " << lags[k];
+  }
 }
 
 }  // namespace repose::test
