@@ -10,8 +10,9 @@ struct AnalysisSpec {
   // MSD and velocity autocorrelation, per flowing particle (analysis/DynamicsObserver.hpp).
   int correlate_every = 100;
   // Both from one store of decimated displacements (analysis/DisplacementCorrelator.hpp):
-  // 4 bytes x 3 components x p x (levels + 1) per particle (960 bytes at these defaults).
-  MultipleTauSpec displacement{8, 2, 9, false};
+  // 4 bytes x 3 components x (2p + (levels - 1)(p - p/m)) per particle: 864 bytes at these
+  // defaults, for a longest lag of 7 x 2^14 samples (1147 tau at correlate_every = 100, dt = 1e-4).
+  MultipleTauSpec displacement{8, 2, 15, false};
   // Distinct contact force-force correlation F(t) (analysis/ForceCorrelationObserver.hpp).
   int force_every = 200;
   MultipleTauSpec force{8, 2, 7, true};

@@ -1,107 +1,216 @@
 #pragma once
-// Mean squared displacement and velocity autocorrelation from one multiple-tau store of
-// decimated displacements, so that C(t) reaches the MSD's longest lag for almost no memory.
-//   MSD(t)  = <(r(t0 + t) - r(t0))^2>, every level (decimated: unbiased for diffusion).
-//   C(t)    = <v(t0 + t) v(t0)>: level 0 from the sampled velocities (exact at lags below p);
-//             level l >= 1 from block velocities, the displacement between consecutive level-l
-//             values over their time apart m^l dt_s: the time average of v over the block (for a
-//             displacement integrated from the sampled v, exactly the mean of the block's samples,
-//             the block average of Ramirez et al. 2010). A level's block lags are p/m .. p-2.
+// Mean squared displacement and velocity autocorrelation per particle, averaged over particles,
+// from one compact multiple-tau store of decimated displacements.
+//
+// Level l holds the displacement every m^l samples: V_l[k] = D((k + 1) m^l - 1), the last sample
+// of each group (so every level fed at a sample receives that sample). A level correlates its
+// newest value with the ones j = p/m .. p-1 values back (level 0: j = 0 .. p-1). Those with
+// j < p/m are values of the level below (V_l[k - j] = V_(l-1)[k' - j m]), so a level >= 1 stores
+// only the p - p/m older ones: a value leaving a level's window is, when the next level is fed,
+// exactly the one that level's window gains. Per component p + (L - 1)(p - p/m) floats, half of
+// p L.
+//   MSD(t) = <(r(t0 + t) - r(t0))^2>, every level (decimated: unbiased for any process).
+//   C(t)   = <v(t0 + t) v(t0)>: level 0 from the last p sampled velocities (exact); level l >= 1
+//            from block velocities, the displacement between consecutive level-l values over
+//            their time apart m^l dt_s: the time average of v over the block (for a displacement
+//            integrated from the sampled v by the rectangle rule, exactly the mean of the block's
+//            samples, Ramirez et al.'s block average). Block lags: j = p/m .. p-2.
+#include <Kokkos_Core.hpp>
 #include <string>
 #include <vector>
 
 #include "analysis/LagSums.hpp"
-#include "analysis/ParticleCorrelator.hpp"
+#include "analysis/MultipleTauSchedule.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Hdf5Reader.hpp"
+#include "core/ViewIO.hpp"
 
 namespace repose {
+
+constexpr int max_store_levels = 40;
+
+// What the kernels need of the schedule at one sample (passed by value; namespace scope, as nvcc
+// requires for lambda captures): the newest value number of every fed level.
+struct StoreState {
+  long newest[max_store_levels];
+  int fed, p, m, q;
+};
+
+// One correlation to evaluate: readout 0 = MSD, 1 = block velocities, 2 = sampled velocities.
+struct StoreTask {
+  int readout, level, slot;
+};
 
 template <class Space>
 class DisplacementCorrelator {
  public:
-  using Signal = typename ParticleCorrelator<Space>::Signal;
+  using memory_space = typename Space::memory_space;
+  using Signal = Kokkos::View<double**, memory_space>;  // (item, component) at one sample
 
-  // spec.average is ignored: the displacements must be decimated for their differences to be
-  // block displacements.
-  DisplacementCorrelator(MultipleTauSpec spec, int items, int components, double dt_sample)
-      : msd_(decimated(spec), CorrelationKind::SquareDifference, items, components),
-        velocity_(first_level(spec), CorrelationKind::Product, items, components),
-        blocks_(components, msd_.schedule().slots()), dt_sample_(dt_sample) {}
+  // spec.average is ignored: the store decimates.
+  DisplacementCorrelator(const MultipleTauSpec& spec, int items, int components, double dt_sample)
+      : schedule_(spec), items_(items), comps_(components), dt_sample_(dt_sample),
+        recent_("store_recent", items, components, spec.points),
+        older_("store_older", items, components, spec.levels - 1, spec.points - spec.points / spec.combine),
+        velocity_("store_velocity", items, components, spec.points),
+        msd_(components, schedule_.slots()), vacf_(components, schedule_.slots()) {}
 
-  const MultipleTauSchedule& schedule() const { return msd_.schedule(); }
-  std::size_t bytes_per_item() const { return msd_.bytes_per_item() + velocity_.bytes_per_item(); }
+  const MultipleTauSchedule& schedule() const { return schedule_; }
+  std::size_t bytes_per_item() const { return sizeof(float) * (recent_.size() + older_.size() + velocity_.size()) / items_; }
 
   void push(const Signal& displacement, const Signal& velocity) {
-    const auto tasks = block_tasks(msd_.schedule().tasks(msd_.schedule().levels_fed()));
-    msd_.push(displacement);
-    velocity_.push(velocity);
-    const auto out = msd_.reduce(tasks, CorrelationKind::DifferenceProduct);
-    const int comps = msd_.components();
-    for (std::size_t t = 0; t < tasks.size(); ++t)
-      blocks_.add(slot(tasks[t]), [&](int c) { return out[t * comps + c]; });
+    Kokkos::Profiling::pushRegion("repose::DisplacementCorrelator::push");
+    const StoreState st = state();
+    store(st, displacement, velocity);
+    const auto tasks = due(st);
+    const auto out = reduce(st, tasks);
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      LagSums& sums = tasks[t].readout == 0 ? msd_ : vacf_;
+      sums.add(tasks[t].level * st.p + tasks[t].slot, [&](int c) { return out[t * comps_ + c]; });
+    }
+    schedule_.advance();
+    Kokkos::Profiling::popRegion();
   }
 
-  std::vector<long> msd_lags() const { return msd_.lags(); }
-  std::vector<double> msd(int c) const { return msd_.values(c); }
-  std::vector<double> msd_origins() const { return msd_.origins(); }
-
-  // C(t): the level-0 lags of the sampled velocities, then the block lags of levels >= 1.
-  std::vector<long> vacf_lags() const {
-    auto out = velocity_.lags();
-    for_blocks([&](int l, int j, int) { out.push_back(msd_.schedule().lag(l, j)); });
-    return out;
-  }
+  std::vector<long> msd_lags() const { return collect<long>(msd_, 1, [&](int l, int j, int) { return schedule_.lag(l, j); }); }
+  std::vector<double> msd(int c) const { return collect<double>(msd_, 1, [&](int, int, int s) { return msd_.mean(c, s, items_); }); }
+  std::vector<double> msd_origins() const { return collect<double>(msd_, 1, [&](int, int, int s) { return double(msd_.count(s)); }); }
+  std::vector<long> vacf_lags() const { return collect<long>(vacf_, 2, [&](int l, int j, int) { return schedule_.lag(l, j); }); }
   std::vector<double> vacf(int c) const {
-    auto out = velocity_.values(c);
-    for_blocks([&](int l, int, int s) {
-      const double duration = msd_.schedule().stride(l) * dt_sample_;
-      out.push_back(blocks_.mean(c, s, msd_.items()) / (duration * duration));
+    return collect<double>(vacf_, 2, [&](int l, int, int s) {
+      const double block = l == 0 ? 1.0 : schedule_.stride(l) * dt_sample_;  // displacement -> velocity
+      return vacf_.mean(c, s, items_) / (block * block);
     });
-    return out;
   }
-  std::vector<double> vacf_origins() const {
-    auto out = velocity_.origins();
-    for_blocks([&](int, int, int s) { out.push_back(double(blocks_.count(s))); });
-    return out;
-  }
+  std::vector<double> vacf_origins() const { return collect<double>(vacf_, 2, [&](int, int, int s) { return double(vacf_.count(s)); }); }
 
   void save(Hdf5File& out, const std::string& g) const {
+    out.write(g + "/recent", to_vector(recent_), shape_of(recent_));
+    out.write(g + "/older", to_vector(older_), shape_of(older_));
+    out.write(g + "/velocity", to_vector(velocity_), shape_of(velocity_));
     msd_.save(out, g + "/msd");
-    velocity_.save(out, g + "/velocity");
-    blocks_.save(out, g + "/blocks");
+    vacf_.save(out, g + "/vacf");
+    out.write(g + "/samples", std::vector<std::int64_t>{schedule_.samples()}, {1});
   }
   void load(const Hdf5Reader& in, const std::string& g) {
+    from_vector(recent_, in.doubles(g + "/recent"), in.path() + ": " + g + "/recent");
+    from_vector(older_, in.doubles(g + "/older"), in.path() + ": " + g + "/older");
+    from_vector(velocity_, in.doubles(g + "/velocity"), in.path() + ": " + g + "/velocity");
     msd_.load(in, g + "/msd");
-    velocity_.load(in, g + "/velocity");
-    blocks_.load(in, g + "/blocks");
+    vacf_.load(in, g + "/vacf");
+    schedule_.restore(in.integers(g + "/samples").at(0));
+  }
+
+  // V_l[newest_l - j] of item i, component c, at a sample that feeds level l.
+  struct Reader {
+    Kokkos::View<float***, memory_space> recent;
+    Kokkos::View<float****, memory_space> older;
+    StoreState st;
+    KOKKOS_INLINE_FUNCTION double operator()(int i, int c, int l, long j) const {
+      while (l > 0 && j < st.p / st.m) { j *= st.m; --l; }
+      if (l == 0) return recent(i, c, int((st.newest[0] - j) % st.p));
+      return older(i, c, l - 1, int((st.newest[l] - j) % st.q));
+    }
+  };
+
+  // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
+  // The sample enters level 0; each fed level passes the value leaving its window up one level.
+  void store(const StoreState& st, const Signal& displacement, const Signal& velocity) {
+    const auto recent = recent_, vel = velocity_;
+    const auto older = older_;
+    const int comps = comps_;
+    Kokkos::parallel_for("repose::displacement_store", Kokkos::RangePolicy<Space>(0, items_), KOKKOS_LAMBDA(int i) {
+      for (int c = 0; c < comps; ++c) {
+        const int s0 = int(st.newest[0] % st.p);
+        vel(i, c, s0) = float(velocity(i, c));
+        float carry = recent(i, c, s0);
+        recent(i, c, s0) = float(displacement(i, c));
+        for (int l = 1; l < st.fed; ++l) {
+          // (newest - p/m < 0 early on: the value carried up is not one yet, and no slot is live)
+          const long k = st.newest[l] - st.p / st.m;
+          float& slot = older(i, c, l - 1, int(((k % st.q) + st.q) % st.q));
+          const float leaving = slot;
+          slot = carry;
+          carry = leaving;
+        }
+      }
+    });
+  }
+
+  // For each task and component, the readout summed over items: out[task * components + c].
+  std::vector<double> reduce(const StoreState& st, const std::vector<StoreTask>& tasks) const {
+    const int nt = int(tasks.size()), comps = comps_, n = items_;
+    if (nt == 0) return {};
+    Kokkos::View<int* [3], memory_space> task("store_tasks", nt);
+    auto task_h = Kokkos::create_mirror_view(task);
+    for (int t = 0; t < nt; ++t) { task_h(t, 0) = tasks[t].readout; task_h(t, 1) = tasks[t].level; task_h(t, 2) = tasks[t].slot; }
+    Kokkos::deep_copy(task, task_h);
+    Kokkos::View<double*, memory_space> out("store_out", std::size_t(nt) * comps);
+    const Reader at{recent_, older_, st};
+    const auto vel = velocity_;
+    using Team = typename Kokkos::TeamPolicy<Space>::member_type;
+    Kokkos::parallel_for("repose::displacement_lags", Kokkos::TeamPolicy<Space>(nt * comps, Kokkos::AUTO),
+        KOKKOS_LAMBDA(const Team& team) {
+          const int t = team.league_rank() / comps, c = team.league_rank() % comps;
+          const int readout = task(t, 0), l = task(t, 1), j = task(t, 2);
+          const int now = int(st.newest[0] % st.p), then = int((st.newest[0] - j) % st.p);
+          double sum = 0;
+          Kokkos::parallel_reduce(Kokkos::TeamThreadRange(team, n), [&](int i, double& s) {
+            if (readout == 2) { s += double(vel(i, c, now)) * vel(i, c, then); return; }
+            const double a = at(i, c, l, 0), b = at(i, c, l, j);
+            if (readout == 0) s += (a - b) * (a - b);
+            else s += (a - at(i, c, l, 1)) * (b - at(i, c, l, j + 1));
+          }, sum);
+          Kokkos::single(Kokkos::PerTeam(team), [&]() { out(t * comps + c) = sum; });
+        });
+    auto out_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), out);
+    return std::vector<double>(out_h.data(), out_h.data() + out_h.size());
   }
 
  private:
-  static MultipleTauSpec decimated(MultipleTauSpec s) { s.average = false; return s; }
-  static MultipleTauSpec first_level(MultipleTauSpec s) { s.levels = 1; s.average = false; return s; }
+  StoreState state() const {
+    const auto& s = schedule_.spec();
+    StoreState st{};
+    st.fed = schedule_.levels_fed();
+    st.p = s.points;
+    st.m = s.combine;
+    st.q = s.points - s.points / s.combine;
+    for (int l = 0; l < st.fed; ++l) st.newest[l] = schedule_.count_after(l) - 1;
+    return st;
+  }
 
-  int slot(const LagTask& t) const { return t.level * msd_.schedule().spec().points + t.slot; }
-
-  // The lags of levels >= 1 whose two blocks are both in the ring: the value before `then`
-  // exists (at least slot + 2 values received) and was not overwritten (slot <= p - 2).
-  std::vector<LagTask> block_tasks(const std::vector<LagTask>& tasks) const {
-    std::vector<LagTask> out;
-    for (const auto& t : tasks)
-      if (t.level >= 1 && t.slot <= msd_.schedule().spec().points - 2 && msd_.schedule().count_after(t.level) >= t.slot + 2)
-        out.push_back(t);
+  // The correlations due at this sample: lags whose older end (and, for blocks, the value before
+  // it) has been received.
+  static std::vector<StoreTask> due(const StoreState& st) {
+    std::vector<StoreTask> out;
+    for (int j = 0; j < st.p && j <= st.newest[0]; ++j) { out.push_back({0, 0, j}); out.push_back({2, 0, j}); }
+    for (int l = 1; l < st.fed; ++l)
+      for (int j = st.p / st.m; j < st.p && j <= st.newest[l]; ++j) {
+        out.push_back({0, l, j});
+        if (j <= st.p - 2 && j + 1 <= st.newest[l]) out.push_back({1, l, j});
+      }
     return out;
   }
-  template <class F>
-  void for_blocks(F f) const {
-    const int p = msd_.schedule().spec().points;
-    for (int l = 1; l < msd_.schedule().spec().levels; ++l)
-      for (int j = msd_.schedule().first_slot(l); j <= p - 2; ++j)
-        if (blocks_.count(l * p + j) > 0) f(l, j, l * p + j);
+
+  // value(level, slot, sums index) for every (level, slot) of `sums` with an origin; levels >= 1
+  // end at slot p - last_gap (1: MSD, 2: block velocities).
+  template <class T, class F>
+  std::vector<T> collect(const LagSums& sums, int last_gap, F value) const {
+    std::vector<T> out;
+    const int p = schedule_.spec().points;
+    for (int l = 0; l < schedule_.spec().levels; ++l)
+      for (int j = schedule_.first_slot(l); j <= (l == 0 ? p - 1 : p - last_gap); ++j)
+        if (sums.count(l * p + j) > 0) out.push_back(value(l, j, l * p + j));
+    return out;
   }
 
-  ParticleCorrelator<Space> msd_;       // decimated displacements, every level
-  ParticleCorrelator<Space> velocity_;  // sampled velocities, level 0 only
-  LagSums blocks_;                      // block-velocity products per (level, slot)
+  MultipleTauSchedule schedule_;
+  int items_, comps_;
   double dt_sample_;
+  Kokkos::View<float***, memory_space> recent_;   // level 0: the last p displacements (item, component, slot)
+  Kokkos::View<float****, memory_space> older_;   // levels >= 1: their p - p/m older values
+  Kokkos::View<float***, memory_space> velocity_; // the last p sampled velocities
+  LagSums msd_, vacf_;                            // (component, level * p + slot)
 };
 
 }  // namespace repose

@@ -22,3 +22,6 @@ target_link_libraries(bench_event_driven PRIVATE repose_core)
 
 add_executable(bench_hard_sphere_limit bench_hard_sphere_limit.cpp)
 target_link_libraries(bench_hard_sphere_limit PRIVATE repose_core)
+
+add_executable(bench_roofline bench_roofline.cpp)
+target_link_libraries(bench_roofline PRIVATE repose_core)

@@ -273,13 +273,13 @@ TYPED_TEST(Analysis, DisplacementsAndVelocityCorrelationsMatchBruteForce) {
       }
     return sum / n;
   };
-  // C(t) beyond level 0: block velocities from the displacements at multiples of the block B.
+  // C(t) beyond level 0: block velocities from the displacements at the ends of blocks of B.
   auto brute_blocks = [&](long lag, long b, int comp) {
     const long values = long(series.size()) / b;
-    auto velocity = [&](long k, std::int64_t gid) { return (series[k * b].at(gid)[comp] - series[(k - 1) * b].at(gid)[comp]) / (b * dts); };
+    auto velocity = [&](long k, std::int64_t gid) { return (series[(k + 1) * b - 1].at(gid)[comp] - series[k * b - 1].at(gid)[comp]) / (b * dts); };
     double sum = 0;
     long n = 0;
-    for (long k = lag / b + 1; k < values; ++k)
+    for (long k = lag / b + 1; k < values; ++k)  // the level's values: samples b - 1, 2b - 1, ...
       for (const auto& [gid, now] : series[k * b]) { sum += velocity(k, gid) * velocity(k - lag / b, gid); ++n; }
     return sum / n;
   };

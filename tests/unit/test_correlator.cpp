@@ -1,5 +1,6 @@
-// The multiple-tau correlator against brute-force O(T^2) correlation of stored signals, and
-// against the exact MSD and velocity autocorrelation of ballistic and diffusive motion.
+// The multiple-tau store of the MSD and C(t) (analysis/DisplacementCorrelator.hpp) against
+// brute-force O(T^2) correlation of stored signals, and against the exact MSD and velocity
+// autocorrelation of ballistic, diffusive and harmonic motion.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +10,6 @@
 #include "Backends.hpp"
 #include "analysis/AnalysisSpec.hpp"
 #include "analysis/DisplacementCorrelator.hpp"
-#include "analysis/ParticleCorrelator.hpp"
 
 namespace repose::test {
 
@@ -20,49 +20,63 @@ TYPED_TEST_SUITE(Correlator, Backends, BackendName);
 // signal[t][i]: T samples of `items` scalar signals.
 using Series = std::vector<std::vector<double>>;
 
+// Feeds displacements and velocities (one component) to the store, dt_sample = 1.
 template <class Space>
-ParticleCorrelator<Space> correlate(const Series& s, const MultipleTauSpec& spec, CorrelationKind kind) {
-  const int items = int(s[0].size());
-  ParticleCorrelator<Space> c(spec, kind, items, 1);
-  typename ParticleCorrelator<Space>::Signal sig("sig", items, 1);
-  auto h = Kokkos::create_mirror_view(sig);
-  for (const auto& row : s) {
-    for (int i = 0; i < items; ++i) h(i, 0) = row[i];
-    Kokkos::deep_copy(sig, h);
-    c.push(sig);
+DisplacementCorrelator<Space> correlate(const Series& pos, const Series& vel, const MultipleTauSpec& spec) {
+  const int items = int(pos[0].size());
+  DisplacementCorrelator<Space> c(spec, items, 1, 1.0);
+  typename DisplacementCorrelator<Space>::Signal d("d", items, 1), v("v", items, 1);
+  auto dh = Kokkos::create_mirror_view(d);
+  auto vh = Kokkos::create_mirror_view(v);
+  for (std::size_t t = 0; t < pos.size(); ++t) {
+    for (int i = 0; i < items; ++i) { dh(i, 0) = pos[t][i]; vh(i, 0) = vel[t][i]; }
+    Kokkos::deep_copy(d, dh);
+    Kokkos::deep_copy(v, vh);
+    c.push(d, v);
   }
   return c;
 }
 
-double brute_force(const Series& s, long lag, CorrelationKind kind) {
+// The displacement as the rectangle-rule integral of the sampled velocity (dt_sample = 1).
+Series integral(const Series& vel) {
+  Series pos(vel.size(), std::vector<double>(vel[0].size(), 0.0));
+  for (std::size_t t = 1; t < vel.size(); ++t)
+    for (std::size_t i = 0; i < vel[t].size(); ++i) pos[t][i] = pos[t - 1][i] + vel[t - 1][i];
+  return pos;
+}
+
+// Plain estimators over every origin.
+double product(const Series& s, long lag) {
   double sum = 0;
   long n = 0;
   for (std::size_t t = lag; t < s.size(); ++t)
-    for (std::size_t i = 0; i < s[t].size(); ++i, ++n) {
-      const double a = s[t][i], b = s[t - lag][i];
-      sum += kind == CorrelationKind::Product ? a * b : (a - b) * (a - b);
-    }
+    for (std::size_t i = 0; i < s[t].size(); ++i, ++n) sum += s[t][i] * s[t - lag][i];
   return sum / n;
 }
 
-// Brute force over the origins a decimated level sees: multiples of its block b, with both ends
-// among the level's values.
-double brute_force_decimated(const Series& s, long lag, long b, CorrelationKind kind) {
-  double sum = 0;
-  long n = 0;
-  const long end = long(s.size()) / b * b;
-  for (long t = lag; t < end; t += b)
-    for (std::size_t i = 0; i < s[t].size(); ++i, ++n) {
-      const double x = s[t][i], y = s[t - lag][i];
-      sum += kind == CorrelationKind::Product ? x * y : (x - y) * (x - y);
-    }
-  return sum / n;
-}
-
+// The block of the level a lag belongs to: m^l.
 long block_of(long lag, const MultipleTauSpec& spec) {
   long b = 1;
   for (; lag >= spec.points; lag /= spec.combine) b *= spec.combine;
   return b;
+}
+
+// What a decimated level of block b sees: the samples b - 1, 2b - 1, ... (the last of each group).
+// The MSD over those origins, and the correlation of block displacements over b.
+double decimated_msd(const Series& s, long lag, long b) {
+  double sum = 0;
+  long n = 0;
+  for (long t = b - 1 + lag; t < long(s.size()); t += b)
+    for (std::size_t i = 0; i < s[t].size(); ++i, ++n) sum += (s[t][i] - s[t - lag][i]) * (s[t][i] - s[t - lag][i]);
+  return sum / n;
+}
+double block_velocities(const Series& pos, long lag, long b) {
+  double sum = 0;
+  long n = 0;
+  auto velocity = [&](long t, std::size_t i) { return (pos[t][i] - pos[t - b][i]) / double(b); };
+  for (long t = b - 1 + lag + b; t < long(pos.size()); t += b)
+    for (std::size_t i = 0; i < pos[t].size(); ++i, ++n) sum += velocity(t, i) * velocity(t - lag, i);
+  return sum / n;
 }
 
 // Smooth signals: white noise filtered with a Gaussian of width 30 samples (correlation time ~60).
@@ -82,35 +96,59 @@ Series smooth(int samples, int items, unsigned seed) {
   return s;
 }
 
-TYPED_TEST(Correlator, ExactBelowPointsAndWithinOnePercentBeyondForSmoothSignals) {
-  const Series s = smooth(4096, 200, 3);
-  const double scale = brute_force(s, 0, CorrelationKind::Product);  // C(0): the signal's variance
-  for (const auto kind : {CorrelationKind::Product, CorrelationKind::SquareDifference}) {
-    for (const bool average : {true, false}) {
-      MultipleTauSpec spec;
-      spec.levels = 9;
-      spec.average = average;
-      const auto c = correlate<TypeParam>(s, spec, kind);
-      const auto lags = c.lags();
-      const auto values = c.values(0);
-      ASSERT_EQ(lags.front(), 0);
-      EXPECT_GE(lags.back(), 2000);
-      for (std::size_t k = 0; k < lags.size(); ++k) {
-        const long b = block_of(lags[k], spec);
-        if (lags[k] < spec.points) EXPECT_NEAR(values[k], brute_force(s, lags[k], kind), 1e-6 * scale) << "lag " << lags[k];
-        else if (!average)  // a decimated level is the plain estimator over its own origins
-          EXPECT_NEAR(values[k], brute_force_decimated(s, lags[k], b, kind), 1e-6 * scale) << "lag " << lags[k];
-        else if (kind == CorrelationKind::Product && lags[k] <= 1024)
-          // Block averages: within 1% of C(0) while a quarter of the run is left. (Averaged
-          // positions shrink an MSD by ~B^2/12 |C''(0)|, so MSDs are decimated by default.)
-          EXPECT_NEAR(values[k], brute_force(s, lags[k], kind), 1e-2 * scale) << "lag " << lags[k];
-      }
+// The analysis defaults on smooth sampled velocities whose displacement is their rectangle-rule
+// integral: C(t) equals the brute-force correlation of the block means exactly (and the plain
+// estimator below p), and lies within 1% of C(0) of the plain C(t) beyond; the MSD is the
+// decimated estimator at every lag.
+TYPED_TEST(Correlator, ExactAgainstBruteForceAndWithinOnePercentForSmoothSignals) {
+  const Series vel = smooth(4096, 200, 7), pos = integral(vel);
+  const MultipleTauSpec spec = AnalysisSpec{}.displacement;
+  const auto c = correlate<TypeParam>(pos, vel, spec);
+  const double scale = product(vel, 0);
+  const auto lags = c.vacf_lags();
+  const auto values = c.vacf(0);
+  ASSERT_EQ(lags.front(), 0);
+  EXPECT_GE(lags.back(), 2000);
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    const long b = block_of(lags[k], spec);
+    const double exact = b == 1 ? product(vel, lags[k]) : block_velocities(pos, lags[k], b);
+    EXPECT_NEAR(values[k], exact, 1e-5 * scale) << "lag " << lags[k];
+    if (lags[k] <= 1024) EXPECT_NEAR(values[k], product(vel, lags[k]), 1e-2 * scale) << "lag " << lags[k];
+  }
+  const auto msd_lags = c.msd_lags();
+  const auto msd = c.msd(0);
+  EXPECT_GE(msd_lags.back(), 2000);
+  for (std::size_t k = 0; k < msd_lags.size() && msd_lags[k] < long(pos.size()); ++k) {
+    const double exact = decimated_msd(pos, msd_lags[k], block_of(msd_lags[k], spec));
+    EXPECT_NEAR(msd[k], exact, 1e-5 * exact) << "lag " << msd_lags[k];
+  }
+}
+
+// Other p and m: the same exactness, and the store's size p + (L - 1)(p - p/m) values per component.
+TYPED_TEST(Correlator, OtherPointsAndCombineAreExactToo) {
+  const Series vel = smooth(3000, 40, 11), pos = integral(vel);
+  for (const MultipleTauSpec spec : {MultipleTauSpec{16, 2, 6, false}, MultipleTauSpec{12, 4, 4, false}, MultipleTauSpec{6, 3, 5, false}}) {
+    const auto c = correlate<TypeParam>(pos, vel, spec);
+    const std::size_t values = 2 * spec.points + (spec.levels - 1) * (spec.points - spec.points / spec.combine);
+    EXPECT_EQ(c.bytes_per_item(), sizeof(float) * values);  // + p sampled velocities
+    const auto lags = c.msd_lags();
+    const auto msd = c.msd(0);
+    for (std::size_t k = 0; k < lags.size(); ++k) {
+      const double exact = decimated_msd(pos, lags[k], block_of(lags[k], spec));
+      EXPECT_NEAR(msd[k], exact, 1e-5 * exact) << "p " << spec.points << " m " << spec.combine << " lag " << lags[k];
+    }
+    const auto vlags = c.vacf_lags();
+    const auto vacf = c.vacf(0);
+    for (std::size_t k = 0; k < vlags.size(); ++k) {
+      const long b = block_of(vlags[k], spec);
+      const double exact = b == 1 ? product(vel, vlags[k]) : block_velocities(pos, vlags[k], b);
+      EXPECT_NEAR(vacf[k], exact, 1e-5 * product(vel, 0)) << "p " << spec.points << " m " << spec.combine << " lag " << vlags[k];
     }
   }
 }
 
 TYPED_TEST(Correlator, BallisticMotionIsExactAtEveryLag) {
-  // z = z0 + v t: MSD = <v^2> t^2 and C(t) = <v^2>, also for block averages (they are linear too).
+  // z = v t: MSD = <v^2> t^2 and C(t) = <v^2> (a block velocity of a uniform motion is v).
   const int items = 64, samples = 3000;
   std::mt19937 rng(5);
   std::normal_distribution<double> gauss(0, 1);
@@ -120,106 +158,41 @@ TYPED_TEST(Correlator, BallisticMotionIsExactAtEveryLag) {
   Series pos(samples, std::vector<double>(items)), vel = pos;
   for (int t = 0; t < samples; ++t)
     for (int i = 0; i < items; ++i) { pos[t][i] = v[i] * t; vel[t][i] = v[i]; }
-  for (const bool average : {true, false}) {
-    MultipleTauSpec spec;
-    spec.average = average;
-    const auto msd = correlate<TypeParam>(pos, spec, CorrelationKind::SquareDifference);
-    const auto vacf = correlate<TypeParam>(vel, spec, CorrelationKind::Product);
-    const auto lags = msd.lags();
-    for (std::size_t k = 0; k < lags.size(); ++k) {
-      const double t = double(lags[k]);
-      EXPECT_NEAR(msd.values(0)[k], v2 * t * t, 2e-6 * v2 * t * t + 1e-12) << "lag " << t;
-      EXPECT_NEAR(vacf.values(0)[k], v2, 1e-6 * v2);
-    }
+  const auto c = correlate<TypeParam>(pos, vel, AnalysisSpec{}.displacement);
+  const auto lags = c.msd_lags();
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    const double t = double(lags[k]);
+    EXPECT_NEAR(c.msd(0)[k], v2 * t * t, 2e-6 * v2 * t * t + 1e-12) << "lag " << t;
   }
+  for (double x : c.vacf(0)) EXPECT_NEAR(x, v2, 1e-5 * v2);
 }
 
 TYPED_TEST(Correlator, DiffusiveMotionMatchesTheEstimatorsExpectation) {
-  // A random walk with unit Gaussian steps: MSD(t) = t. Decimated levels are unbiased; averaging
-  // blocks of B samples gives E = t - (B^2 - 1) / (3 B) exactly (Brownian block means).
-  // C(t) of the steps (white noise): 1 at t = 0, 0 after.
+  // A random walk with unit Gaussian steps: MSD(t) = t at every lag (decimation is unbiased).
+  // C(t) of the steps (white noise): 1 at t = 0, 0 after, also between block means.
   const int items = 4000, samples = 2048;
   std::mt19937 rng(9);
   std::normal_distribution<double> gauss(0, 1);
-  Series pos(samples, std::vector<double>(items)), step = pos;
-  for (int t = 0; t < samples; ++t)
-    for (int i = 0; i < items; ++i) {
-      step[t][i] = gauss(rng);
-      pos[t][i] = (t ? pos[t - 1][i] : 0.0) + step[t][i];
-    }
-  for (const bool average : {true, false}) {
-    MultipleTauSpec spec;
-    spec.levels = 7;
-    spec.average = average;
-    const auto msd = correlate<TypeParam>(pos, spec, CorrelationKind::SquareDifference);
-    const auto lags = msd.lags();
-    const auto values = msd.values(0);
-    for (std::size_t k = 1; k < lags.size(); ++k) {
-      const double b = double(block_of(lags[k], spec));
-      const double expected = average ? lags[k] - (b * b - 1) / (3 * b) : double(lags[k]);
-      const double origins = double(items) * (samples - lags[k]) / b;
-      const double sigma = expected * std::sqrt(2.0 / origins) * std::sqrt(double(lags[k]) / b + 1);
-      EXPECT_NEAR(values[k], expected, 4 * sigma + 1e-6 * expected) << "lag " << lags[k] << (average ? " averaged" : " decimated");
-    }
+  Series step(samples, std::vector<double>(items));
+  for (auto& row : step) for (double& x : row) x = gauss(rng);
+  const Series pos = integral(step);
+  const MultipleTauSpec spec{8, 2, 9, false};
+  const auto c = correlate<TypeParam>(pos, step, spec);
+  const auto lags = c.msd_lags();
+  const auto values = c.msd(0);
+  for (std::size_t k = 1; k < lags.size(); ++k) {
+    const double b = double(block_of(lags[k], spec)), expected = double(lags[k]);
+    const double origins = double(items) * (samples - lags[k]) / b;
+    const double sigma = expected * std::sqrt(2.0 / origins) * std::sqrt(double(lags[k]) / b + 1);
+    EXPECT_NEAR(values[k], expected, 4 * sigma + 1e-6 * expected) << "lag " << lags[k];
   }
-  const auto vacf = correlate<TypeParam>(step, MultipleTauSpec{}, CorrelationKind::Product);
-  const auto values = vacf.values(0);
-  EXPECT_NEAR(values[0], 1.0, 0.01);
-  for (std::size_t k = 1; k < 16; ++k) EXPECT_NEAR(values[k], 0.0, 0.01);
-}
-
-// Feeds displacements and velocities (one component) to a DisplacementCorrelator, dt_sample = 1.
-template <class Space>
-DisplacementCorrelator<Space> correlate_dynamics(const Series& pos, const Series& vel, const MultipleTauSpec& spec) {
-  const int items = int(pos[0].size());
-  DisplacementCorrelator<Space> c(spec, items, 1, 1.0);
-  typename DisplacementCorrelator<Space>::Signal d("d", items, 1), v("v", items, 1);
-  auto dh = Kokkos::create_mirror_view(d);
-  auto vh = Kokkos::create_mirror_view(v);
-  for (std::size_t t = 0; t < pos.size(); ++t) {
-    for (int i = 0; i < items; ++i) { dh(i, 0) = pos[t][i]; vh(i, 0) = vel[t][i]; }
-    Kokkos::deep_copy(d, dh);
-    Kokkos::deep_copy(v, vh);
-    c.push(d, v);
-  }
-  return c;
-}
-
-// The analysis defaults (p = 8, m = 2) on smooth sampled velocities whose displacement is their
-// rectangle-rule integral: each block velocity is then the mean of the block's samples, so C(t)
-// equals the brute-force correlation of aligned block means, and lies within 1% of C(0) of the
-// plain C(t); the MSD is the decimated estimator.
-TYPED_TEST(Correlator, BlockVelocitiesFromDisplacementsAreBlockMeans) {
-  const Series vel = smooth(4096, 200, 7);
-  Series pos(vel.size(), std::vector<double>(vel[0].size(), 0.0));
-  for (std::size_t t = 1; t < vel.size(); ++t)
-    for (std::size_t i = 0; i < vel[t].size(); ++i) pos[t][i] = pos[t - 1][i] + vel[t - 1][i];
-  const MultipleTauSpec spec = AnalysisSpec{}.displacement;
-  const auto c = correlate_dynamics<TypeParam>(pos, vel, spec);
-  const double scale = brute_force(vel, 0, CorrelationKind::Product);
-  // Means of the blocks [k b, (k + 1) b), correlated over the origins the level sees.
-  auto block_means = [&](long lag, long b) {
-    const long values = long(vel.size()) / b;
-    auto mean = [&](long k, std::size_t i) { return (pos[k * b][i] - pos[(k - 1) * b][i]) / double(b); };
-    double sum = 0;
-    long n = 0;
-    for (long k = lag / b + 1; k < values; ++k)
-      for (std::size_t i = 0; i < vel[0].size(); ++i, ++n) sum += mean(k, i) * mean(k - lag / b, i);
-    return sum / n;
-  };
-  const auto lags = c.vacf_lags();
-  const auto values = c.vacf(0);
-  EXPECT_EQ(lags.back(), (spec.points - 2) * 256);  // the longest block lag, (p - 2) m^(L - 1)
-  for (std::size_t k = 0; k < lags.size(); ++k) {
-    const long b = block_of(lags[k], spec);
-    const double exact = b == 1 ? brute_force(vel, lags[k], CorrelationKind::Product) : block_means(lags[k], b);
-    EXPECT_NEAR(values[k], exact, 1e-5 * scale) << "lag " << lags[k];
-    if (lags[k] <= 1024) EXPECT_NEAR(values[k], brute_force(vel, lags[k], CorrelationKind::Product), 1e-2 * scale) << "lag " << lags[k];
-  }
-  const auto msd_lags = c.msd_lags();
-  for (std::size_t k = 0; k < msd_lags.size(); ++k) {
-    const double exact = brute_force_decimated(pos, msd_lags[k], block_of(msd_lags[k], spec), CorrelationKind::SquareDifference);
-    EXPECT_NEAR(c.msd(0)[k], exact, 1e-5 * exact) << "lag " << msd_lags[k];
+  const auto vlags = c.vacf_lags();
+  const auto vacf = c.vacf(0);
+  EXPECT_NEAR(vacf[0], 1.0, 0.01);
+  for (std::size_t k = 1; k < vlags.size(); ++k) {
+    // A block mean of b unit steps has variance 1/b; the product of two has 1/b^2.
+    const double b = double(block_of(vlags[k], spec)), origins = double(items) * (samples - vlags[k]) / b;
+    EXPECT_NEAR(vacf[k], 0.0, 5.0 / (b * std::sqrt(origins))) << "lag " << vlags[k];
   }
 }
 
@@ -237,7 +210,7 @@ TYPED_TEST(Correlator, BlockVelocitiesOfAHarmonicMotionMatchTheClosedForm) {
       vel[t][i] = a * std::cos(phase);
     }
   const MultipleTauSpec spec{8, 4, 5, false};  // m = 4: wide blocks, a strong sinc
-  const auto c = correlate_dynamics<TypeParam>(pos, vel, spec);
+  const auto c = correlate<TypeParam>(pos, vel, spec);
   const auto lags = c.vacf_lags();
   const auto values = c.vacf(0);
   ASSERT_GE(lags.back(), 1000);
