@@ -60,9 +60,7 @@ void PairCorrelator::push(Sample s) {
   for (const LagTask& t : schedule_.tasks(fed)) {
     const Sample& now = ring_[std::size_t(t.level) * p + t.now];
     const Sample& then = ring_[std::size_t(t.level) * p + t.then];
-    const int slot = t.level * p + t.slot;
-    ++counts_[slot];
-    for (int part = 0; part < 2; ++part) sums_[std::size_t(part) * schedule_.slots() + slot] += dot(now, then, part);
+    sums_.add(t.level * p + t.slot, [&](int part) { return dot(now, then, part); });
   }
   schedule_.advance();
 }
@@ -72,24 +70,23 @@ std::vector<long> PairCorrelator::lags() const {
   const int p = schedule_.spec().points;
   for (int l = 0; l < schedule_.spec().levels; ++l)
     for (int j = schedule_.first_slot(l); j < p; ++j)
-      if (counts_[l * p + j] > 0) out.push_back(schedule_.lag(l, j));
+      if (sums_.count(l * p + j) > 0) out.push_back(schedule_.lag(l, j));
   return out;
 }
 
 std::vector<double> PairCorrelator::normalised(int part) const {
   std::vector<double> out;
   const int p = schedule_.spec().points;
-  const std::size_t base = std::size_t(part) * schedule_.slots();
-  const double zero = counts_[0] > 0 ? sums_[base] / counts_[0] : 0.0;
+  const double zero = sums_.count(0) > 0 ? sums_.mean(part, 0, 1) : 0.0;
   for (int l = 0; l < schedule_.spec().levels; ++l)
     for (int j = schedule_.first_slot(l); j < p; ++j)
-      if (counts_[l * p + j] > 0) out.push_back(zero > 0 ? sums_[base + l * p + j] / counts_[l * p + j] / zero : 0.0);
+      if (sums_.count(l * p + j) > 0) out.push_back(zero > 0 ? sums_.mean(part, l * p + j, 1) / zero : 0.0);
   return out;
 }
 
 std::vector<double> PairCorrelator::origins() const {
   std::vector<double> out;
-  for (long c : counts_) if (c > 0) out.push_back(double(c));
+  for (int s = 0; s < schedule_.slots(); ++s) if (sums_.count(s) > 0) out.push_back(double(sums_.count(s)));
   return out;
 }
 
@@ -106,16 +103,15 @@ void PairCorrelator::save(Hdf5File& out, const std::string& g) const {
   out.write(g + "/lengths", lengths, {hsize_t(lengths.size())});
   out.write(g + "/keys", keys, {hsize_t(keys.size())});
   out.write(g + "/values", values, {hsize_t(values.size() / width), hsize_t(width)});
-  out.write(g + "/sums", sums_, {hsize_t(sums_.size())});
-  out.write(g + "/counts", std::vector<std::int64_t>(counts_.begin(), counts_.end()), {hsize_t(counts_.size())});
+  sums_.save(out, g);
   out.write(g + "/samples", std::vector<std::int64_t>{schedule_.samples()}, {1});
 }
 
 void PairCorrelator::load(const Hdf5Reader& in, const std::string& g) {
-  const auto lengths = in.integers(g + "/lengths"), keys = in.integers(g + "/keys"), counts = in.integers(g + "/counts");
-  const auto values = in.doubles(g + "/values"), sums = in.doubles(g + "/sums");
-  if (lengths.size() != ring_.size() + pending_.size() || sums.size() != sums_.size() || counts.size() != counts_.size() ||
-      values.size() != keys.size() * width)
+  const auto lengths = in.integers(g + "/lengths"), keys = in.integers(g + "/keys");
+  const auto values = in.doubles(g + "/values");
+  sums_.load(in, g);
+  if (lengths.size() != ring_.size() + pending_.size() || values.size() != keys.size() * width)
     throw std::runtime_error(in.path() + ": " + g + " was written with other correlator parameters");
   std::size_t at = 0, n = 0;
   for (auto* set : {&ring_, &pending_})
@@ -128,8 +124,6 @@ void PairCorrelator::load(const Hdf5Reader& in, const std::string& g) {
         for (int d = 0; d < width; ++d) s.value[c][d] = float(values[(at + c) * width + d]);
       at += len;
     }
-  sums_ = sums;
-  counts_.assign(counts.begin(), counts.end());
   schedule_.restore(in.integers(g + "/samples").at(0));
 }
 

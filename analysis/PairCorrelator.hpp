@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "analysis/LagSums.hpp"
 #include "analysis/MultipleTauSchedule.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
@@ -26,7 +27,7 @@ class PairCorrelator {
 
   explicit PairCorrelator(const MultipleTauSpec& spec)
       : schedule_(spec), ring_(std::size_t(spec.levels) * spec.points), pending_(spec.levels),
-        sums_(2 * schedule_.slots(), 0.0), counts_(schedule_.slots(), 0) {}
+        sums_(2, schedule_.slots()) {}
 
   void push(Sample s);
   const MultipleTauSchedule& schedule() const { return schedule_; }
@@ -46,8 +47,7 @@ class PairCorrelator {
   MultipleTauSchedule schedule_;
   std::vector<Sample> ring_;     // (level, ring slot)
   std::vector<Sample> pending_;  // per level: the running sum (or first) of the group of m
-  std::vector<double> sums_;     // (part, level * p + slot)
-  std::vector<long> counts_;
+  LagSums sums_;                 // (part, level * p + slot)
 };
 
 }  // namespace repose

@@ -35,10 +35,10 @@ double best_seconds(int repeat, F run) {
   return best;
 }
 
-// STREAM triad over three arrays of 2^25 doubles (800 MB in all, far beyond any cache): bytes/s
-// counting 2 reads and 1 write-allocate + write-back per element (32 bytes).
-double triad_bandwidth() {
-  const int n = 1 << 25;
+// STREAM triad over three arrays of n doubles: bytes/s counting 2 reads and 1 write-allocate +
+// write-back per element (32 bytes). 2^27 (3.2 GB in all) measures the memory; this machine
+// reports a 512 MB L3, so 2^22 (100 MB, the size of the kernels' data at N = 160000) may fit it.
+double triad_bandwidth(int n) {
   Kokkos::View<double*, Space> a("a", n), b("b", n), c("c", n);
   Kokkos::deep_copy(b, 1.0);
   Kokkos::deep_copy(c, 2.0);
@@ -92,10 +92,13 @@ constexpr double flops_per_entry = 12, flops_per_contact_side = 190, flops_integ
 // gid flag count (29), the ledger's dissipated (24, also written) and its wall spring (24, also
 // written); writes of f torque (48), elastic, contacts, max_overlap (36). Per entry: neigh (4),
 // the spring written (24; read too where in contact).
-double contact_bytes(double entries, double contact_sides) {
-  const double reads = 72 + 29 + 24 + 24 + 4 * entries + 24 * contact_sides;
-  const double writes = 48 + 36 + 24 + 24 + 24 * entries;
-  return reads + 2 * writes;
+struct Bytes {
+  double reads, writes;
+  double traffic() const { return reads + 2 * writes; }
+  double footprint() const { return reads + writes; }  // distinct bytes, at most
+};
+Bytes contact_bytes(double entries, double contact_sides) {
+  return {72 + 29 + 24 + 24 + 4 * entries + 24 * contact_sides, 48 + 36 + 24 + 24 + 24 * entries};
 }
 // Velocity Verlet, both halves: initial reads flag mass radius f torque (65) and x v omega (72),
 // writes x v omega; final reads flag mass radius f torque and v omega (113), writes v omega.
@@ -112,7 +115,7 @@ int main(int argc, char** argv) {
     else if (k == "--repeat" && i + 1 < argc) repeat = std::stoi(argv[++i]);
     else { std::fprintf(stderr, "bench_roofline: unknown option %s\n", k.c_str()); return 2; }
   }
-  const double bw = triad_bandwidth();
+  const double dram = triad_bandwidth(1 << 27), cache = triad_bandwidth(1 << 22);
   EngineSetup setup;
   const HostParticles pile = dense_pile(setup, kx, ky);
   SoftSphereEngine<Space, HookeHistory, true> e(setup, pile, {});
@@ -135,11 +138,14 @@ int main(int argc, char** argv) {
   VelocityVerlet<Space, true> vv{e.particles(), 0.0};  // dt = 0: the state stays put
   const double t_integrate = best_seconds(repeat, [&] { vv.initial(); vv.final(); }) / th.n_flowing;
 
-  const double b_contact = contact_bytes(entries, contact_sides);
+  const double b_contact = contact_bytes(entries, contact_sides).traffic();
   const double f_contact = flops_per_entry * entries + flops_per_contact_side * contact_sides;
   std::printf("# %s, %d threads; %d flowing spheres (tiled %d x %d), %.2f neighbour entries and %.2f contacts per flowing sphere\n",
               Space::name(), int(Space().concurrency()), th.n_flowing, kx, ky, entries, contact_sides);
-  std::printf("memory bandwidth (STREAM triad): %.2f GB/s\n", bw / 1e9);
+  const double data_mb = contact_bytes(entries, contact_sides).footprint() * n / 1e6;
+  const double bw = std::max(dram, cache);  // the roof: the best the machine showed
+  std::printf("bandwidth (STREAM triad): 3.2 GB arrays %.2f GB/s, 100 MB arrays %.2f GB/s (roof: the larger); the kernels touch ~%.0f MB\n",
+              dram / 1e9, cache / 1e9, data_mb);
   std::printf("%-16s %12s %10s %10s %10s %12s %14s %10s\n", "kernel", "ns/p-step", "bytes", "flops", "GB/s", "GFlop/s",
               "roof ns/p-step", "of roof");
   auto line = [&](const char* name, double t, double bytes, double flops) {
