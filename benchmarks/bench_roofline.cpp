@@ -16,6 +16,7 @@
 
 #include "core/ChuteScene.hpp"
 #include "core/SoftSphereEngine.hpp"
+#include "TiledPile.hpp"
 
 using namespace repose;
 using Space = Kokkos::DefaultExecutionSpace;
@@ -58,27 +59,7 @@ HostParticles dense_pile(EngineSetup& setup, int kx, int ky) {
   heavy.gravity.g = 20.0;
   SoftSphereEngine<Space, HookeHistory, true> settle(heavy, scene.particles, {});
   settle.run(10000);
-  const HostParticles one = settle.host_state();
-  HostParticles out(one.n * kx * ky);
-  const double lx = setup.box.length(0), ly = setup.box.length(1);
-  int row = 0;
-  for (int a = 0; a < kx; ++a)
-    for (int b = 0; b < ky; ++b)
-      for (int i = 0; i < one.n; ++i, ++row) {
-        for (int d = 0; d < 3; ++d) {
-          out.x(row, d) = one.x(i, d) + (d == 0 ? a * lx : d == 1 ? b * ly : 0.0);
-          out.x_build(row, d) = out.x(row, d);
-          out.v(row, d) = one.v(i, d);
-          out.omega(row, d) = one.omega(i, d);
-        }
-        out.radius(row) = one.radius(i);
-        out.mass(row) = one.mass(i);
-        out.flag(row) = one.flag(i);
-        out.gid(row) = row;
-      }
-  setup.box.hi[0] = setup.box.lo[0] + kx * lx;
-  setup.box.hi[1] = setup.box.lo[1] + ky * ly;
-  return out;
+  return tiled(settle.host_state(), setup.box, kx, ky);
 }
 
 // Hand counts (ContactLoop.hpp, ContactLaw.hpp, CundallStrack.hpp, VelocityVerlet.hpp; + - * /

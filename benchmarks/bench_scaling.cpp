@@ -7,8 +7,7 @@
 // falls for S steps under 20 g at 24 degrees, so that it collapses quickly, and is saved as a
 // checkpoint); later runs with `--state FILE` start from it. Then `--warmup` steps at g = 1 and the
 // timed `--steps`. scripts/bench_scaling.sh runs the table of docs/scaling.md. `--tile KX KY`
-// repeats the saved state KX x KY times in x and y (the box is periodic there, so the copies join
-// seamlessly; springs restart at zero): a dense pile of 10^6 spheres without an hour of settling.
+// repeats the saved state KX x KY times in x and y (TiledPile.hpp).
 //
 //   mpirun -np R bench_scaling [--n 32000] [--steps 1000] [--warmup 1000] [--plain] [--settle S] [--state FILE]
 //                              [--tile KX KY]
@@ -26,6 +25,7 @@
 #include "core/ChuteScene.hpp"
 #include "core/ExecutionSpaces.hpp"
 #include "core/SoftSphereEngine.hpp"
+#include "TiledPile.hpp"
 
 using namespace repose;
 
@@ -66,32 +66,6 @@ ChuteSpec spec_for(int n) {
   s.lx = 2.0 * s.ly;
   s.initial_speed = 1.0;
   return s;
-}
-
-// The particles of `in` repeated kx x ky times over the box (which grows to match); new gids.
-HostParticles tiled(const HostParticles& in, Box& box, int kx, int ky) {
-  const double lx = box.length(0), ly = box.length(1);
-  HostParticles out(in.n * kx * ky);
-  std::int64_t max_gid = 0;
-  for (int i = 0; i < in.n; ++i) max_gid = std::max(max_gid, in.gid(i));
-  int row = 0;
-  for (int a = 0; a < kx; ++a)
-    for (int b = 0; b < ky; ++b)
-      for (int i = 0; i < in.n; ++i, ++row) {
-        for (int d = 0; d < 3; ++d) {
-          out.x(row, d) = in.x(i, d) + (d == 0 ? a * lx : d == 1 ? b * ly : 0.0);
-          out.x_build(row, d) = out.x(row, d);
-          out.v(row, d) = in.v(i, d);
-          out.omega(row, d) = in.omega(i, d);
-        }
-        out.radius(row) = in.radius(i);
-        out.mass(row) = in.mass(i);
-        out.flag(row) = in.flag(i);
-        out.gid(row) = in.gid(i) + (a * ky + b) * (max_gid + 1);
-      }
-  box.hi[0] = box.lo[0] + kx * lx;
-  box.hi[1] = box.lo[1] + ky * ly;
-  return out;
 }
 
 }  // namespace
