@@ -24,7 +24,8 @@ class AnalysisStage {
   virtual void sample(Engine& engine) = 0;
   virtual void write(Hdf5File& out) = 0;
   virtual std::string describe() const = 0;
-  virtual std::size_t bytes_per_particle() const = 0;
+  // Per observer (name, bytes per flowing particle once full; see Observer::bytes_per_particle).
+  virtual std::vector<std::pair<std::string, std::size_t>> memory() const = 0;
   virtual std::string xdmf(const std::string& h5name) const = 0;  // the observers' XDMF grids
   // Every observer's state into a checkpoint (/analysis_state/NAME), and back.
   virtual void save(Hdf5File& out) const = 0;
@@ -32,6 +33,9 @@ class AnalysisStage {
   // Seconds spent sampling, per observer (name, seconds), for the run log and the benchmark.
   virtual std::vector<std::pair<std::string, double>> timings() const = 0;
 };
+
+// "correlator memory per flowing particle: NAME B + ... = TOTAL B" (observers holding none left out).
+std::string memory_line(const std::vector<std::pair<std::string, std::size_t>>& memory);
 
 // The stage for an engine made by make_engine<Space>: same execution space, same memory.
 template <class Space>

@@ -12,10 +12,12 @@ struct AnalysisSpec {
   // Both from one store of decimated displacements (analysis/DisplacementCorrelator.hpp):
   // 4 bytes x 3 components x (2p + (levels - 1)(p - p/m)) per particle: 864 bytes at these
   // defaults, for a longest lag of 7 x 2^14 samples (1147 tau at correlate_every = 100, dt = 1e-4).
-  MultipleTauSpec displacement{8, 2, 15, false};
-  // Distinct contact force-force correlation F(t) (analysis/ForceCorrelationObserver.hpp).
+  MultipleTauSpec displacement{8, 2, 15};
+  // Distinct contact force-force correlation F(t) (analysis/ForceCorrelationObserver.hpp): a
+  // compact store of p + (levels - 1)(p - p/m) = 20 decimated contact lists, 20 bytes per contact
+  // (about 680 bytes per flowing particle at 24 degrees), longest lag 3 x 2^8 samples (15.4 tau).
   int force_every = 200;
-  MultipleTauSpec force{8, 2, 7, true};
+  MultipleTauSpec force{4, 2, 9};
   // P(f) (analysis/ForceDistributionObserver.hpp): f = f_n / <f_n> of the configuration.
   int pf_every = 1000;
   double pf_max = 8.0;

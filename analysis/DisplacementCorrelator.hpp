@@ -2,13 +2,8 @@
 // Mean squared displacement and velocity autocorrelation per particle, averaged over particles,
 // from one compact multiple-tau store of decimated displacements.
 //
-// Level l holds the displacement every m^l samples: V_l[k] = D((k + 1) m^l - 1), the last sample
-// of each group (so every level fed at a sample receives that sample). A level correlates its
-// newest value with the ones j = p/m .. p-1 values back (level 0: j = 0 .. p-1). Those with
-// j < p/m are values of the level below (V_l[k - j] = V_(l-1)[k' - j m]), so a level >= 1 stores
-// only the p - p/m older ones: a value leaving a level's window is, when the next level is fed,
-// exactly the one that level's window gains. Per component p + (L - 1)(p - p/m) floats, half of
-// p L.
+// The compact store of decimated values of analysis/MultipleTauSchedule.hpp, per particle and
+// component: p + (L - 1)(p - p/m) floats, half of p L.
 //   MSD(t) = <(r(t0 + t) - r(t0))^2>, every level (decimated: unbiased for any process).
 //   C(t)   = <v(t0 + t) v(t0)>: level 0 from the last p sampled velocities (exact); level l >= 1
 //            from block velocities, the displacement between consecutive level-l values over
@@ -27,15 +22,6 @@
 
 namespace repose {
 
-constexpr int max_store_levels = 40;
-
-// What the kernels need of the schedule at one sample (passed by value; namespace scope, as nvcc
-// requires for lambda captures): the newest value number of every fed level.
-struct StoreState {
-  long newest[max_store_levels];
-  int fed, p, m, q;
-};
-
 // One correlation to evaluate: readout 0 = MSD, 1 = block velocities, 2 = sampled velocities.
 struct StoreTask {
   int readout, level, slot;
@@ -47,7 +33,6 @@ class DisplacementCorrelator {
   using memory_space = typename Space::memory_space;
   using Signal = Kokkos::View<double**, memory_space>;  // (item, component) at one sample
 
-  // spec.average is ignored: the store decimates.
   DisplacementCorrelator(const MultipleTauSpec& spec, int items, int components, double dt_sample)
       : schedule_(spec), items_(items), comps_(components), dt_sample_(dt_sample),
         recent_("store_recent", items, components, spec.points),
@@ -60,7 +45,7 @@ class DisplacementCorrelator {
 
   void push(const Signal& displacement, const Signal& velocity) {
     Kokkos::Profiling::pushRegion("repose::DisplacementCorrelator::push");
-    const StoreState st = state();
+    const StoreLayout st = schedule_.layout();
     store(st, displacement, velocity);
     const auto tasks = due(st);
     const auto out = reduce(st, tasks);
@@ -105,30 +90,27 @@ class DisplacementCorrelator {
   struct Reader {
     Kokkos::View<float***, memory_space> recent;
     Kokkos::View<float****, memory_space> older;
-    StoreState st;
+    StoreLayout st;
     KOKKOS_INLINE_FUNCTION double operator()(int i, int c, int l, long j) const {
-      while (l > 0 && j < st.p / st.m) { j *= st.m; --l; }
-      if (l == 0) return recent(i, c, int((st.newest[0] - j) % st.p));
-      return older(i, c, l - 1, int((st.newest[l] - j) % st.q));
+      const int slot = st.find(l, j);
+      return l == 0 ? recent(i, c, slot) : older(i, c, l - 1, slot);
     }
   };
 
   // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
   // The sample enters level 0; each fed level passes the value leaving its window up one level.
-  void store(const StoreState& st, const Signal& displacement, const Signal& velocity) {
+  void store(const StoreLayout& st, const Signal& displacement, const Signal& velocity) {
     const auto recent = recent_, vel = velocity_;
     const auto older = older_;
     const int comps = comps_;
     Kokkos::parallel_for("repose::displacement_store", Kokkos::RangePolicy<Space>(0, items_), KOKKOS_LAMBDA(int i) {
       for (int c = 0; c < comps; ++c) {
-        const int s0 = int(st.newest[0] % st.p);
+        const int s0 = st.entry0();
         vel(i, c, s0) = float(velocity(i, c));
         float carry = recent(i, c, s0);
         recent(i, c, s0) = float(displacement(i, c));
         for (int l = 1; l < st.fed; ++l) {
-          // (newest - p/m < 0 early on: the value carried up is not one yet, and no slot is live)
-          const long k = st.newest[l] - st.p / st.m;
-          float& slot = older(i, c, l - 1, int(((k % st.q) + st.q) % st.q));
+          float& slot = older(i, c, l - 1, st.entry(l));
           const float leaving = slot;
           slot = carry;
           carry = leaving;
@@ -138,7 +120,7 @@ class DisplacementCorrelator {
   }
 
   // For each task and component, the readout summed over items: out[task * components + c].
-  std::vector<double> reduce(const StoreState& st, const std::vector<StoreTask>& tasks) const {
+  std::vector<double> reduce(const StoreLayout& st, const std::vector<StoreTask>& tasks) const {
     const int nt = int(tasks.size()), comps = comps_, n = items_;
     if (nt == 0) return {};
     Kokkos::View<int* [3], memory_space> task("store_tasks", nt);
@@ -168,27 +150,15 @@ class DisplacementCorrelator {
   }
 
  private:
-  StoreState state() const {
-    const auto& s = schedule_.spec();
-    StoreState st{};
-    st.fed = schedule_.levels_fed();
-    st.p = s.points;
-    st.m = s.combine;
-    st.q = s.points - s.points / s.combine;
-    for (int l = 0; l < st.fed; ++l) st.newest[l] = schedule_.count_after(l) - 1;
-    return st;
-  }
-
   // The correlations due at this sample: lags whose older end (and, for blocks, the value before
   // it) has been received.
-  static std::vector<StoreTask> due(const StoreState& st) {
+  std::vector<StoreTask> due(const StoreLayout& st) const {
     std::vector<StoreTask> out;
-    for (int j = 0; j < st.p && j <= st.newest[0]; ++j) { out.push_back({0, 0, j}); out.push_back({2, 0, j}); }
-    for (int l = 1; l < st.fed; ++l)
-      for (int j = st.p / st.m; j < st.p && j <= st.newest[l]; ++j) {
-        out.push_back({0, l, j});
-        if (j <= st.p - 2 && j + 1 <= st.newest[l]) out.push_back({1, l, j});
-      }
+    for (const auto& [l, j] : schedule_.due(st)) {
+      out.push_back({0, l, j});
+      if (l == 0) out.push_back({2, 0, j});
+      else if (j <= st.p - 2 && j + 1 <= st.newest[l]) out.push_back({1, l, j});
+    }
     return out;
   }
 

@@ -20,28 +20,29 @@ class ForceCorrelationObserver final : public Observer<Space> {
       : every_(spec.force_every), dt_sample_(spec.force_every * dt), n_flowing_(n_flowing), corr_(spec.force) {}
 
   int every() const override { return every_; }
-  std::size_t bytes_per_particle() const override { return n_flowing_ ? corr_.bytes() / n_flowing_ : 0; }
+  std::size_t bytes_per_particle() const override { return n_flowing_ ? corr_.bytes_when_full() / n_flowing_ : 0; }
   std::string name() const override { return "force_correlation"; }
   std::string describe() const override {
     std::ostringstream o;
     const auto& s = corr_.schedule().spec();
     o << "F(t) of the total and normal contact forces, pair-resolved, every " << every_ << " steps; multiple-tau p = "
-      << s.points << ", m = " << s.combine << ", " << s.levels << " levels " << (s.average ? "averaged" : "decimated") << " (host)";
+      << s.points << ", m = " << s.combine << ", " << s.levels << " levels, decimated: " << corr_.schedule().stored()
+      << " contact lists of 20 bytes per contact (host)";
     return o.str();
   }
 
   void sample(const SampleView<Space>& s) override {
     Kokkos::Profiling::pushRegion("repose::ForceCorrelationObserver");
     const ContactSnapshot snap = ContactSnapshot::gather(s);
-    PairCorrelator::Sample sample;
-    sample.key.reserve(snap.contacts.size());
-    sample.value.reserve(snap.contacts.size());
+    std::vector<std::uint64_t> keys;
+    std::vector<std::array<double, PairCorrelator::width>> forces;
+    keys.reserve(snap.contacts.size());
+    forces.reserve(snap.contacts.size());
     for (const auto& c : snap.contacts) {
-      sample.key.push_back(c.key);
-      sample.value.push_back({float(c.force[0]), float(c.force[1]), float(c.force[2]), float(c.normal_force[0]),
-                              float(c.normal_force[1]), float(c.normal_force[2])});
+      keys.push_back(c.key);
+      forces.push_back({c.force[0], c.force[1], c.force[2], c.normal_force[0], c.normal_force[1], c.normal_force[2]});
     }
-    corr_.push(std::move(sample));
+    corr_.push(PairCorrelator::Sample::quantised(std::move(keys), forces));
     Kokkos::Profiling::popRegion();
   }
 

@@ -15,6 +15,16 @@
 
 namespace repose {
 
+std::string memory_line(const std::vector<std::pair<std::string, std::size_t>>& memory) {
+  std::ostringstream s;
+  std::size_t total = 0;
+  s << "correlator memory per flowing particle:";
+  for (const auto& [name, bytes] : memory)
+    if (bytes > 0) { s << (total ? " + " : " ") << name << " " << bytes << " B"; total += bytes; }
+  s << " = " << total << " B";
+  return s.str();
+}
+
 namespace {
 
 template <class Space>
@@ -70,7 +80,7 @@ class ObserverSet final : public AnalysisStage {
     s << "analysis:";
     if (observers_.empty()) s << " off";
     for (const auto& o : observers_) s << "\n  " << o->describe();
-    if (!observers_.empty()) s << "\n  correlator memory: " << bytes_per_particle() << " bytes per flowing particle";
+    if (!observers_.empty()) s << "\n  " << memory_line(memory());
     return s.str();
   }
   std::string xdmf(const std::string& h5name) const override {
@@ -78,10 +88,10 @@ class ObserverSet final : public AnalysisStage {
     for (const auto& o : observers_) s += o->xdmf(h5name);
     return s;
   }
-  std::size_t bytes_per_particle() const override {
-    std::size_t b = 0;
-    for (const auto& o : observers_) b += o->bytes_per_particle();
-    return b;
+  std::vector<std::pair<std::string, std::size_t>> memory() const override {
+    std::vector<std::pair<std::string, std::size_t>> out;
+    for (const auto& o : observers_) out.emplace_back(o->name(), o->bytes_per_particle());
+    return out;
   }
 
  private:

@@ -1,33 +1,56 @@
 #pragma once
 // The bookkeeping of a multiple-tau correlator (Ramirez, Sukumaran, Vorselaars, Likhtman,
 // J. Chem. Phys. 133, 154103 (2010)), independent of what is correlated and where it lives.
-// Level 0 holds the last p samples; level l >= 1 holds the last p values of level l-1 combined m
-// at a time (averaged, or decimated: the first of the m kept). A new value at level l is
-// correlated with its p - 1 predecessors at slots j = 0 (level 0 only) or p/m (levels >= 1) up to
-// p - 1, i.e. lags j m^l samples; the lags of consecutive levels then tile without overlap.
+//
+// Repose's stores decimate: level l holds every m^l-th sample, V_l[k] = S((k + 1) m^l - 1), the
+// last sample of each group (so every level fed at a sample receives that very sample). A level
+// correlates its newest value with the ones j = p/m .. p-1 values back (level 0: j = 0 .. p-1),
+// i.e. lags j m^l; the lags of consecutive levels tile without overlap. Those with j < p/m are
+// values of the level below (V_l[k - j] = V_(l-1)[k' - j m]), so a level >= 1 stores only its
+// q = p - p/m older values: a value leaving a level's window is, when the next level is fed,
+// exactly the one that level's window gains. p + (L - 1) q values in all, instead of p L.
+#include <Kokkos_Macros.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace repose {
 
+constexpr int max_tau_levels = 40;
+
 struct MultipleTauSpec {
-  int points = 16;    // p: values kept per level
-  int combine = 2;    // m: values of level l-1 per value of level l
-  int levels = 10;    // L: longest lag (p - 1) m^(L-1) samples
-  bool average = true;  // false: decimate (unbiased for diffusive signals, noisier)
+  int points = 16;  // p: values kept per level
+  int combine = 2;  // m: samples of level l-1 per value of level l
+  int levels = 10;  // L: longest lag (p - 1) m^(L-1) samples
 
   void validate(const std::string& where) const {
     if (points < 2 || combine < 2 || points % combine != 0)
       throw std::invalid_argument(where + ": points must be >= 2 and a multiple of combine (>= 2)");
-    if (levels < 1 || levels > 40) throw std::invalid_argument(where + ": levels must be in [1, 40]");
+    if (levels < 1 || levels > max_tau_levels) throw std::invalid_argument(where + ": levels must be in [1, 40]");
   }
 };
 
-// One (level, slot) correlation to evaluate after a sample: the newest value of `level`, in ring
-// position `now`, against the value in ring position `then`.
-struct LagTask {
-  int level, slot, now, then;
+// Where a compact store's values live at one sample (passed by value into kernels; namespace
+// scope, as nvcc requires for lambda captures). Level 0 is a ring of p slots, level l >= 1 a ring
+// of q slots.
+struct StoreLayout {
+  long newest[max_tau_levels];  // value number of each fed level's newest value
+  int fed, p, m, q;
+
+  // V_l[newest_l - j]: walks down to the level that stores it (sets l) and returns its slot.
+  KOKKOS_INLINE_FUNCTION int find(int& l, long j) const {
+    while (l > 0 && j < p / m) { j *= m; --l; }
+    return l == 0 ? int((newest[0] - j) % p) : int((newest[l] - j) % q);
+  }
+  // Level 0's slot for the new sample; the value it held (p samples back) is carried up.
+  KOKKOS_INLINE_FUNCTION int entry0() const { return int(newest[0] % p); }
+  // Level l >= 1's slot for the value carried up from level l-1 (number newest_l - p/m). Early on
+  // that number is negative: the value carried is not one yet, and no slot read is live.
+  KOKKOS_INLINE_FUNCTION int entry(int l) const {
+    const long k = newest[l] - p / m;
+    return int(((k % q) + q) % q);
+  }
 };
 
 class MultipleTauSchedule {
@@ -38,24 +61,22 @@ class MultipleTauSchedule {
   const MultipleTauSpec& spec() const { return spec_; }
   long samples() const { return samples_; }
 
-  // Number of levels that receive a value from sample number samples() (levels 0 .. fed-1).
-  int levels_fed() const {
-    int fed = 1;
-    while (fed < spec_.levels && (samples_ + 1) % stride_[fed] == 0) ++fed;
-    return fed;
+  // The store's layout once sample number samples() has entered it.
+  StoreLayout layout() const {
+    StoreLayout st{};
+    st.fed = 1;
+    while (st.fed < spec_.levels && (samples_ + 1) % stride_[st.fed] == 0) ++st.fed;
+    st.p = spec_.points;
+    st.m = spec_.combine;
+    st.q = spec_.points - spec_.points / spec_.combine;
+    for (int l = 0; l < st.fed; ++l) st.newest[l] = (samples_ + 1) / stride_[l] - 1;
+    return st;
   }
-  // Ring position of value number k of a level.
-  int ring(long k) const { return int(k % spec_.points); }
-  // Values level l has received once sample number samples() has been pushed.
-  long count_after(int l) const { return (samples_ + 1) / stride_[l]; }
-
-  // The correlations to evaluate once the current sample has been pushed through `fed` levels.
-  std::vector<LagTask> tasks(int fed) const {
-    std::vector<LagTask> out;
-    for (int l = 0; l < fed; ++l) {
-      const long k = count_after(l) - 1;
-      for (int j = first_slot(l); j < spec_.points && j <= k; ++j) out.push_back({l, j, ring(k), ring(k - j)});
-    }
+  // The (level, slot) correlations due at this sample: lags whose older end has been received.
+  std::vector<std::pair<int, int>> due(const StoreLayout& st) const {
+    std::vector<std::pair<int, int>> out;
+    for (int l = 0; l < st.fed; ++l)
+      for (int j = first_slot(l); j < st.p && j <= st.newest[l]; ++j) out.emplace_back(l, j);
     return out;
   }
   void advance() { ++samples_; }
@@ -65,6 +86,8 @@ class MultipleTauSchedule {
   long lag(int l, int j) const { return long(j) * stride_[l]; }
   long stride(int l) const { return stride_[l]; }
   int slots() const { return spec_.levels * spec_.points; }
+  // Values the compact store keeps: p + (L - 1)(p - p/m).
+  int stored() const { return spec_.points + (spec_.levels - 1) * (spec_.points - spec_.points / spec_.combine); }
 
  private:
   MultipleTauSpec spec_;

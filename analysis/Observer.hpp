@@ -19,6 +19,8 @@ class Observer {
   virtual void write(Hdf5File& out) = 0;
   virtual std::string name() const = 0;      // short, for timings
   virtual std::string describe() const = 0;  // one line for the run log
+  // Memory per flowing particle once the observer's store is full (F(t)'s lists grow with the
+  // contacts: projected from the mean list so far).
   virtual std::size_t bytes_per_particle() const { return 0; }
   // XDMF grids describing what the observer wrote into `h5name`, if ParaView can show it.
   virtual std::string xdmf(const std::string& /*h5name*/) const { return ""; }

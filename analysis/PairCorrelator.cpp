@@ -1,66 +1,53 @@
 #include "analysis/PairCorrelator.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
 namespace repose {
 
+PairCorrelator::Sample PairCorrelator::Sample::quantised(std::vector<std::uint64_t> keys,
+                                                         const std::vector<std::array<double, width>>& forces) {
+  Sample s;
+  s.key = std::move(keys);
+  s.value.resize(forces.size());
+  for (int part = 0; part < 2; ++part) {
+    double largest = 0;
+    for (const auto& f : forces)
+      for (int d = 3 * part; d < 3 * part + 3; ++d) largest = std::max(largest, std::abs(f[d]));
+    if (largest > 0) s.unit[part] = largest / 32767;
+    for (std::size_t c = 0; c < forces.size(); ++c)
+      for (int d = 3 * part; d < 3 * part + 3; ++d) s.value[c][d] = std::int16_t(std::lround(forces[c][d] / s.unit[part]));
+  }
+  return s;
+}
+
 double PairCorrelator::dot(const Sample& a, const Sample& b, int part) {
-  double s = 0;
+  std::int64_t s = 0;  // exact: at most 2^31 per product
   std::size_t i = 0, j = 0;
   while (i < a.key.size() && j < b.key.size()) {
     if (a.key[i] < b.key[j]) ++i;
     else if (b.key[j] < a.key[i]) ++j;
     else {
-      for (int d = 0; d < 3; ++d) s += double(a.value[i][3 * part + d]) * b.value[j][3 * part + d];
+      for (int d = 3 * part; d < 3 * part + 3; ++d) s += std::int64_t(a.value[i][d]) * b.value[j][d];
       ++i, ++j;
     }
   }
-  return s;
+  return double(s) * a.unit[part] * b.unit[part];
 }
 
-void PairCorrelator::accumulate(Sample& into, const Sample& add) {
-  Sample out;
-  out.key.reserve(into.key.size() + add.key.size());
-  out.value.reserve(into.key.size() + add.key.size());
-  std::size_t i = 0, j = 0;
-  while (i < into.key.size() || j < add.key.size()) {
-    const bool take_i = j == add.key.size() || (i < into.key.size() && into.key[i] <= add.key[j]);
-    const bool take_j = i == into.key.size() || (j < add.key.size() && add.key[j] <= into.key[i]);
-    std::array<float, width> v{};
-    if (take_i) for (int d = 0; d < width; ++d) v[d] += into.value[i][d];
-    if (take_j) for (int d = 0; d < width; ++d) v[d] += add.value[j][d];
-    out.key.push_back(take_i ? into.key[i] : add.key[j]);
-    out.value.push_back(v);
-    i += take_i;
-    j += take_j;
-  }
-  into = std::move(out);
-}
-
+// The sample enters level 0; each fed level passes the list leaving its window up one level.
 void PairCorrelator::push(Sample s) {
-  const int fed = schedule_.levels_fed(), p = schedule_.spec().points, m = schedule_.spec().combine;
-  for (int l = 0; l < fed; ++l) {
-    const long k = schedule_.count_after(l) - 1;
-    Sample next;
-    if (schedule_.spec().average) {
-      if (k % m == 0) pending_[l] = Sample();
-      accumulate(pending_[l], s);
-      if (l + 1 < fed) {
-        next = pending_[l];
-        for (auto& v : next.value) for (float& x : v) x /= float(m);
-      }
-    } else {
-      if (k % m == 0) pending_[l] = s;
-      if (l + 1 < fed) next = pending_[l];
-    }
-    ring_[std::size_t(l) * p + schedule_.ring(k)] = std::move(s);
-    s = std::move(next);
-  }
-  for (const LagTask& t : schedule_.tasks(fed)) {
-    const Sample& now = ring_[std::size_t(t.level) * p + t.now];
-    const Sample& then = ring_[std::size_t(t.level) * p + t.then];
-    sums_.add(t.level * p + t.slot, [&](int part) { return dot(now, then, part); });
+  const StoreLayout st = schedule_.layout();
+  Sample carry = std::exchange(store_[at(st, 0, st.entry0())], std::move(s));
+  for (int l = 1; l < st.fed; ++l) std::swap(store_[at(st, l, st.entry(l))], carry);
+  const Sample& now = store_[at(st, 0, st.entry0())];
+  for (const auto& [level, j] : schedule_.due(st)) {
+    int l = level;
+    const int slot = st.find(l, j);
+    const Sample& then = store_[at(st, l, slot)];
+    sums_.add(level * st.p + j, [&](int part) { return dot(now, then, part); });
   }
   schedule_.advance();
 }
@@ -90,48 +77,56 @@ std::vector<double> PairCorrelator::origins() const {
   return out;
 }
 
-// The stored samples (ring, then pending) concatenated, with their lengths.
+// The stored lists concatenated, with their lengths.
 void PairCorrelator::save(Hdf5File& out, const std::string& g) const {
-  std::vector<std::int64_t> lengths, keys;
-  std::vector<double> values;
-  for (const auto* set : {&ring_, &pending_})
-    for (const Sample& s : *set) {
-      lengths.push_back(std::int64_t(s.key.size()));
-      keys.insert(keys.end(), s.key.begin(), s.key.end());
-      for (const auto& v : s.value) values.insert(values.end(), v.begin(), v.end());
-    }
+  std::vector<std::int64_t> lengths, keys, values;
+  std::vector<double> units;
+  for (const Sample& s : store_) {
+    lengths.push_back(std::int64_t(s.key.size()));
+    keys.insert(keys.end(), s.key.begin(), s.key.end());
+    for (const auto& v : s.value) values.insert(values.end(), v.begin(), v.end());
+    units.insert(units.end(), s.unit, s.unit + 2);
+  }
   out.write(g + "/lengths", lengths, {hsize_t(lengths.size())});
   out.write(g + "/keys", keys, {hsize_t(keys.size())});
   out.write(g + "/values", values, {hsize_t(values.size() / width), hsize_t(width)});
+  out.write(g + "/units", units, {hsize_t(store_.size()), 2});
   sums_.save(out, g);
   out.write(g + "/samples", std::vector<std::int64_t>{schedule_.samples()}, {1});
 }
 
 void PairCorrelator::load(const Hdf5Reader& in, const std::string& g) {
   const auto lengths = in.integers(g + "/lengths"), keys = in.integers(g + "/keys");
-  const auto values = in.doubles(g + "/values");
+  const auto values = in.integers(g + "/values");
+  const auto units = in.doubles(g + "/units");
   sums_.load(in, g);
-  if (lengths.size() != ring_.size() + pending_.size() || values.size() != keys.size() * width)
+  if (lengths.size() != store_.size() || values.size() != keys.size() * width || units.size() != 2 * store_.size())
     throw std::runtime_error(in.path() + ": " + g + " was written with other correlator parameters");
-  std::size_t at = 0, n = 0;
-  for (auto* set : {&ring_, &pending_})
-    for (Sample& s : *set) {
-      const std::size_t len = std::size_t(lengths[n++]);
-      if (at + len > keys.size()) throw std::runtime_error(in.path() + ": " + g + " is inconsistent");
-      s.key.assign(keys.begin() + at, keys.begin() + at + len);
-      s.value.resize(len);
-      for (std::size_t c = 0; c < len; ++c)
-        for (int d = 0; d < width; ++d) s.value[c][d] = float(values[(at + c) * width + d]);
-      at += len;
-    }
+  std::size_t from = 0, n = 0;
+  for (Sample& s : store_) {
+    const std::size_t len = std::size_t(lengths[n++]);
+    if (from + len > keys.size()) throw std::runtime_error(in.path() + ": " + g + " is inconsistent");
+    s.key.assign(keys.begin() + from, keys.begin() + from + len);
+    s.value.resize(len);
+    for (std::size_t c = 0; c < len; ++c)
+      for (int d = 0; d < width; ++d) s.value[c][d] = std::int16_t(values[(from + c) * width + d]);
+    s.unit[0] = units[2 * (n - 1)];
+    s.unit[1] = units[2 * (n - 1) + 1];
+    from += len;
+  }
   schedule_.restore(in.integers(g + "/samples").at(0));
 }
 
 std::size_t PairCorrelator::bytes() const {
   std::size_t b = 0;
-  for (const auto& s : ring_) b += s.bytes();
-  for (const auto& s : pending_) b += s.bytes();
+  for (const auto& s : store_) b += s.bytes();
   return b;
+}
+
+std::size_t PairCorrelator::bytes_when_full() const {
+  std::size_t held = 0;
+  for (const auto& s : store_) held += !s.key.empty();
+  return held ? bytes() * store_.size() / held : 0;
 }
 
 }  // namespace repose

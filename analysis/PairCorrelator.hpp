@@ -1,10 +1,13 @@
 #pragma once
 // Multiple-tau correlation of sparse per-pair vectors: sum over pairs of f_ij(t0 + t) . f_ij(t0),
 // a pair out of contact contributing zero (physics.md's F(t)). A sample is the list of contacts
-// sorted by pair key; a block average of m samples is their merged sum over m (absent = 0, so
-// the average is exact in that convention); a correlation is a merge-join on keys. Host memory:
-// each stored sample costs 32 bytes per contact (forces in single precision, sums in double),
-// and levels x points samples are kept.
+// sorted by pair key; a correlation is a merge-join on keys. The lists are kept in the compact
+// decimated store of analysis/MultipleTauSchedule.hpp (p + (L - 1)(p - p/m) lists), so every lag
+// is the plain estimator over the origins its level sees.
+// Memory: 20 bytes per stored contact, an 8-byte pair key and the total and normal force as
+// 16-bit integers in units of the list's largest component / 32767 (each force is rounded by at
+// most 1.5e-5 of the list's largest; the products are summed exactly in 64-bit integers and
+// scaled in double precision: F(t) is exact to ~1e-5 of F(0)).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -21,13 +24,15 @@ class PairCorrelator {
   static constexpr int width = 6;  // total force (3), normal force (3)
   struct Sample {
     std::vector<std::uint64_t> key;
-    std::vector<std::array<float, width>> value;
-    std::size_t bytes() const { return key.size() * (sizeof(std::uint64_t) + sizeof(float) * width); }
+    std::vector<std::array<std::int16_t, width>> value;
+    double unit[2] = {1, 1};  // force per integer step, total and normal part
+    // keys sorted ascending; forces[c] = total force (3) then normal force (3) of contact c.
+    static Sample quantised(std::vector<std::uint64_t> keys, const std::vector<std::array<double, width>>& forces);
+    std::size_t bytes() const { return key.size() * (sizeof(std::uint64_t) + sizeof(std::int16_t) * width) + sizeof(unit); }
   };
 
   explicit PairCorrelator(const MultipleTauSpec& spec)
-      : schedule_(spec), ring_(std::size_t(spec.levels) * spec.points), pending_(spec.levels),
-        sums_(2, schedule_.slots()) {}
+      : schedule_(spec), store_(std::size_t(schedule_.stored())), sums_(2, schedule_.slots()) {}
 
   void push(Sample s);
   const MultipleTauSchedule& schedule() const { return schedule_; }
@@ -37,17 +42,19 @@ class PairCorrelator {
   std::vector<double> normalised(int part) const;
   std::vector<double> origins() const;
   std::size_t bytes() const;
+  // bytes() once every list of the store is held, each the mean size of those held so far.
+  std::size_t bytes_when_full() const;
   void save(Hdf5File& out, const std::string& group) const;
   void load(const Hdf5Reader& in, const std::string& group);
 
  private:
   static double dot(const Sample& a, const Sample& b, int part);
-  static void accumulate(Sample& into, const Sample& add);
+  // Index in store_ of level l's slot: level 0 first (p slots), then q per level.
+  static std::size_t at(const StoreLayout& st, int l, int slot) { return l == 0 ? slot : st.p + std::size_t(l - 1) * st.q + slot; }
 
   MultipleTauSchedule schedule_;
-  std::vector<Sample> ring_;     // (level, ring slot)
-  std::vector<Sample> pending_;  // per level: the running sum (or first) of the group of m
-  LagSums sums_;                 // (part, level * p + slot)
+  std::vector<Sample> store_;  // the compact store's lists
+  LagSums sums_;               // (part, level * p + slot)
 };
 
 }  // namespace repose

@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
   for (const auto& [name, sec] : with.stage->timings())
     std::printf("  %-18s %.3f s = %.2f%% of the step loop\n", name.c_str(), sec, 100.0 * sec / base.seconds);
   std::printf("  %-18s %.3f s = %.2f%% of the step loop\n", "all observers", analysis, 100.0 * analysis / base.seconds);
-  std::printf("correlator memory: %zu bytes per flowing particle (after %ld steps)\n", with.stage->bytes_per_particle(), steps);
+  std::printf("%s (F(t) projected to its full store from the mean contact list of %ld steps)\n",
+              memory_line(with.stage->memory()).c_str(), steps);
   return 0;
 }

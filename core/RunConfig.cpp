@@ -15,23 +15,21 @@ const std::vector<std::string> resumable_keys = {"run.steps", "run.thermo_every"
 
 namespace {
 
-// with_average: whether the spec has the averaging switch (the MSD's store is always decimated).
-void read_multiple_tau(ConfigTable& t, const char* prefix, MultipleTauSpec& s, bool with_average) {
+void read_multiple_tau(ConfigTable& t, const char* prefix, MultipleTauSpec& s) {
   const std::string p(prefix);
-  const std::string points = p + "_points", combine = p + "_combine", levels = p + "_levels", average = p + "_average";
+  const std::string points = p + "_points", combine = p + "_combine", levels = p + "_levels";
   t.get(points.c_str(), s.points, 2, 1024);
   t.get(combine.c_str(), s.combine, 2, 64);
   t.get(levels.c_str(), s.levels, 1, 40);
-  if (with_average) t.get(average.c_str(), s.average);
   if (s.points % s.combine != 0) t.fail(points.c_str(), "must be a multiple of " + combine + " (" + std::to_string(s.combine) + ")");
 }
 
 void read_analysis(ConfigTable t, AnalysisSpec& a) {
   t.get("enabled", a.enabled);
   t.get("correlate_every", a.correlate_every, 0, 2e9);
-  read_multiple_tau(t, "msd", a.displacement, false);
+  read_multiple_tau(t, "msd", a.displacement);
   t.get("force_every", a.force_every, 0, 2e9);
-  read_multiple_tau(t, "force", a.force, true);
+  read_multiple_tau(t, "force", a.force);
   t.get("pf_every", a.pf_every, 0, 2e9);
   t.get("pf_max", a.pf_max, 1e-3, 1e6);
   t.get("pf_bins", a.pf_bins, 1, 1e7);

@@ -279,7 +279,8 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
       }
     }
     summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!analysis.timings().empty()) log << timing_line(analysis, summary.wall_seconds) << "\n";
+    if (!analysis.timings().empty())
+      log << timing_line(analysis, summary.wall_seconds) << "\n" << memory_line(analysis.memory()) << "\n";
     summary.particle_steps_per_second = engine.thermo().n_flowing * double(c.steps - first) / std::max(summary.wall_seconds, 1e-9);
     summary.n_particles = n_particles;
     write_final(out, engine.owned_particles(), frames.rows());

@@ -201,33 +201,39 @@ TYPED_TEST(Analysis, DepthProfilesMatchBruteForce) {
   }
 }
 
-TYPED_TEST(Analysis, ForceCorrelationMatchesBruteForceBelowPoints) {
+// Every lag, each level over the origins it sees (samples b - 1, 2b - 1, ... for block b).
+TYPED_TEST(Analysis, ForceCorrelationMatchesBruteForceAtEveryLag) {
   ElasticChute<TypeParam> chute;
   AnalysisSpec spec;
-  spec.force_every = 20;
+  spec.force_every = 10;
+  spec.force = MultipleTauSpec{8, 2, 4};  // lags up to 56 samples
   ForceCorrelationObserver<TypeParam> obs(spec, chute.setup.dt, 300);
   std::vector<std::map<std::uint64_t, BruteContact>> series;
-  for (int s = 0; s < 40; ++s) {
+  for (int s = 0; s < 96; ++s) {
     obs.sample(chute.advance(spec.force_every));
     series.push_back(brute_contacts(chute.host(), chute.setup.box, chute.setup.params.kn));
   }
-  auto correlation = [&](std::size_t lag) {
+  auto correlation = [&](long lag, long block) {
     double sum = 0;
-    for (std::size_t t = lag; t < series.size(); ++t)
+    long origins = 0;
+    for (long t = block - 1 + lag; t < long(series.size()); t += block, ++origins)
       for (const auto& [key, c] : series[t]) {
         const auto old = series[t - lag].find(key);
         if (old != series[t - lag].end())
           for (int a = 0; a < 3; ++a) sum += c.f[a] * old->second.f[a];
       }
-    return sum / double(series.size() - lag);
+    return sum / double(origins);
   };
   const auto lags = obs.correlator().lags();
   const auto total = obs.correlator().normalised(0), normal = obs.correlator().normalised(1);
+  ASSERT_EQ(lags.back(), 56);
   bool decorrelated = false;
-  for (std::size_t k = 0; k < lags.size() && lags[k] < spec.force.points; ++k) {
-    const double expected = correlation(lags[k]) / correlation(0);
-    EXPECT_NEAR(total[k], expected, 1e-6) << "lag " << lags[k];  // forces stored in single precision
-    EXPECT_NEAR(normal[k], expected, 1e-6) << "lag " << lags[k];  // frictionless: all force is normal
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    long block = 1;
+    while (lags[k] >= spec.force.points * block) block *= spec.force.combine;
+    const double expected = correlation(lags[k], block) / correlation(0, 1);
+    EXPECT_NEAR(total[k], expected, 2e-5) << "lag " << lags[k];  // forces stored as 16-bit integers
+    EXPECT_NEAR(normal[k], expected, 2e-5) << "lag " << lags[k];  // frictionless: all force is normal
     decorrelated |= expected < 0.9;
   }
   EXPECT_TRUE(decorrelated) << "the test should see contacts change";

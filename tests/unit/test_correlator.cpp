@@ -1,15 +1,22 @@
-// The multiple-tau store of the MSD and C(t) (analysis/DisplacementCorrelator.hpp) against
-// brute-force O(T^2) correlation of stored signals, and against the exact MSD and velocity
-// autocorrelation of ballistic, diffusive and harmonic motion.
+// The multiple-tau stores against brute-force O(T^2) correlation of stored signals: the MSD and
+// C(t) (analysis/DisplacementCorrelator.hpp), also against the exact MSD and velocity
+// autocorrelation of ballistic, diffusive and harmonic motion; and F(t)'s correlation of sparse
+// pair lists (analysis/PairCorrelator.hpp), with pairs entering and leaving contact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "Backends.hpp"
 #include "analysis/AnalysisSpec.hpp"
 #include "analysis/DisplacementCorrelator.hpp"
+#include "analysis/PairCorrelator.hpp"
 
 namespace repose::test {
 
@@ -127,7 +134,7 @@ TYPED_TEST(Correlator, ExactAgainstBruteForceAndWithinOnePercentForSmoothSignals
 // Other p and m: the same exactness, and the store's size p + (L - 1)(p - p/m) values per component.
 TYPED_TEST(Correlator, OtherPointsAndCombineAreExactToo) {
   const Series vel = smooth(3000, 40, 11), pos = integral(vel);
-  for (const MultipleTauSpec spec : {MultipleTauSpec{16, 2, 6, false}, MultipleTauSpec{12, 4, 4, false}, MultipleTauSpec{6, 3, 5, false}}) {
+  for (const MultipleTauSpec spec : {MultipleTauSpec{16, 2, 6}, MultipleTauSpec{12, 4, 4}, MultipleTauSpec{6, 3, 5}}) {
     const auto c = correlate<TypeParam>(pos, vel, spec);
     const std::size_t values = 2 * spec.points + (spec.levels - 1) * (spec.points - spec.points / spec.combine);
     EXPECT_EQ(c.bytes_per_item(), sizeof(float) * values);  // + p sampled velocities
@@ -176,7 +183,7 @@ TYPED_TEST(Correlator, DiffusiveMotionMatchesTheEstimatorsExpectation) {
   Series step(samples, std::vector<double>(items));
   for (auto& row : step) for (double& x : row) x = gauss(rng);
   const Series pos = integral(step);
-  const MultipleTauSpec spec{8, 2, 9, false};
+  const MultipleTauSpec spec{8, 2, 9};
   const auto c = correlate<TypeParam>(pos, step, spec);
   const auto lags = c.msd_lags();
   const auto values = c.msd(0);
@@ -209,7 +216,7 @@ TYPED_TEST(Correlator, BlockVelocitiesOfAHarmonicMotionMatchTheClosedForm) {
       pos[t][i] = a / w * std::sin(phase);
       vel[t][i] = a * std::cos(phase);
     }
-  const MultipleTauSpec spec{8, 4, 5, false};  // m = 4: wide blocks, a strong sinc
+  const MultipleTauSpec spec{8, 4, 5};  // m = 4: wide blocks, a strong sinc
   const auto c = correlate<TypeParam>(pos, vel, spec);
   const auto lags = c.vacf_lags();
   const auto values = c.vacf(0);
@@ -219,6 +226,90 @@ TYPED_TEST(Correlator, BlockVelocitiesOfAHarmonicMotionMatchTheClosedForm) {
     const double sinc = b == 1 ? 1.0 : std::sin(x) / x;
     EXPECT_NEAR(values[k], a * a / 2 * std::cos(w * lags[k]) * sinc * sinc, 1e-5) << "lag " << lags[k];
   }
+}
+
+// Sparse pair lists: 300 candidate pairs, each in contact for stretches of random length (mean 40
+// samples) and out for others, with a total and a normal force that drift smoothly.
+using PairSeries = std::vector<std::map<std::uint64_t, std::array<double, 6>>>;
+PairSeries contacts(int samples, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  std::bernoulli_distribution toggle(1.0 / 40);
+  const int pairs = 300;
+  std::vector<bool> on(pairs);
+  std::vector<std::array<double, 6>> f(pairs);
+  PairSeries out(samples);
+  for (int t = 0; t < samples; ++t)
+    for (int k = 0; k < pairs; ++k) {
+      if (toggle(rng)) on[k] = !on[k];
+      for (double& x : f[k]) x = 0.95 * x + 0.3 * gauss(rng);
+      if (on[k]) out[t][std::uint64_t(k % 17) << 32 | std::uint64_t(1000 + k)] = f[k];
+    }
+  return out;
+}
+
+PairCorrelator::Sample sample_of(const std::map<std::uint64_t, std::array<double, 6>>& row) {
+  std::vector<std::uint64_t> keys;
+  std::vector<std::array<double, 6>> forces;
+  for (const auto& [key, f] : row) { keys.push_back(key); forces.push_back(f); }
+  return PairCorrelator::Sample::quantised(keys, forces);
+}
+
+// sum over pairs in contact at both ends of f(t) . f(t - lag), part 0 total, 1 normal.
+double pair_product(const PairSeries& s, long t, long lag, int part) {
+  double sum = 0;
+  for (const auto& [key, f] : s[t]) {
+    const auto old = s[t - lag].find(key);
+    if (old == s[t - lag].end()) continue;
+    for (int d = 3 * part; d < 3 * part + 3; ++d) sum += f[d] * old->second[d];
+  }
+  return sum;
+}
+
+// A decimated level of block b sees the samples b - 1, 2b - 1, ...: the plain estimator over them.
+double decimated_pairs(const PairSeries& s, long lag, long b, int part) {
+  double sum = 0;
+  long n = 0;
+  for (long t = b - 1 + lag; t < long(s.size()); t += b, ++n) sum += pair_product(s, t, lag, part);
+  return sum / double(n);
+}
+
+void expect_pair_correlation(const PairCorrelator& c, const PairSeries& s, const MultipleTauSpec& spec) {
+  const auto lags = c.lags();
+  ASSERT_EQ(lags.back(), (spec.points - 1) * block_of(lags.back(), spec)) << "the longest lag is reached";
+  for (int part = 0; part < 2; ++part) {
+    const auto f = c.normalised(part);
+    const double zero = decimated_pairs(s, 0, 1, part);
+    for (std::size_t k = 0; k < lags.size(); ++k)  // 16-bit forces: exact to ~1e-6 of F(0) here
+      EXPECT_NEAR(f[k], decimated_pairs(s, lags[k], block_of(lags[k], spec), part) / zero, 2e-5)
+          << "p " << spec.points << " m " << spec.combine << " part " << part << " lag " << lags[k];
+  }
+}
+
+TEST(PairCorrelatorTest, ExactAgainstBruteForceAtEveryLag) {
+  const PairSeries s = contacts(1500, 3);
+  for (const MultipleTauSpec spec : {AnalysisSpec{}.force, MultipleTauSpec{16, 2, 5}, MultipleTauSpec{12, 4, 3}, MultipleTauSpec{6, 3, 4}}) {
+    PairCorrelator c(spec);
+    std::size_t most = 0;
+    for (const auto& row : s) { c.push(sample_of(row)); most = std::max(most, row.size()); }
+    expect_pair_correlation(c, s, spec);
+    const std::size_t lists = spec.points + (spec.levels - 1) * (spec.points - spec.points / spec.combine);
+    EXPECT_LE(c.bytes(), lists * (most * 20 + 16)) << "the compact store keeps p + (L - 1)(p - p/m) lists";
+  }
+}
+
+TEST(PairCorrelatorTest, ACheckpointInTheMiddleChangesNothing) {
+  const PairSeries s = contacts(1100, 4);
+  const MultipleTauSpec spec = AnalysisSpec{}.force;
+  PairCorrelator first(spec);
+  for (std::size_t t = 0; t < 437; ++t) first.push(sample_of(s[t]));
+  const std::string path = "pair_correlator_checkpoint.h5";
+  { Hdf5File out(path); first.save(out, "/c"); }
+  PairCorrelator resumed(spec);
+  resumed.load(Hdf5Reader(path), "/c");
+  for (std::size_t t = 437; t < s.size(); ++t) resumed.push(sample_of(s[t]));
+  expect_pair_correlation(resumed, s, spec);
+  std::remove(path.c_str());
 }
 
 }  // namespace repose::test
