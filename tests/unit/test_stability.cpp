@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
+#include <string>
 
 #include "Backends.hpp"
 #include "SceneHelpers.hpp"
@@ -121,6 +123,96 @@ TYPED_TEST(Stability, PolydispersePacking) {
   EXPECT_LT(std::fabs(t.total() - e0) / dissipated, 1e-3);
   EXPECT_LT(t.max_overlap, 0.05);
   EXPECT_TRUE(warnings.empty());
+}
+
+// A pile at rest on the rough base at 15 degrees, below the angle of repose (about 20 degrees for
+// the paper's model): the paper's chute scene, small (8 x 5, 300 flowing), let fall at 15 degrees
+// with a drag (1 / tau) until it is still. Once per program; never destroyed (its views
+// must not outlive Kokkos).
+const EngineState& pile_at_rest(EngineSetup& s) {
+  static const Scene* scene = new Scene([] {
+    ChuteSpec spec;
+    spec.lx = 8; spec.ly = 5; spec.n_flowing = 300; spec.seed = 11;
+    return build_chute(spec);
+  }());
+  s.box = scene->box;
+  s.walls = scene->walls(s.params);
+  s.gravity = {1.0, 15.0};
+  static const EngineState* still = new EngineState([&] {
+    EngineSetup settle = s;
+    settle.viscous_drag = 1.0;
+    auto engine = make_engine<Kokkos::DefaultHostExecutionSpace>(settle, scene->particles);
+    for (long steps = 0; steps < 300000; steps += 10000) {
+      engine->run(10000);
+      const Thermo t = engine->thermo();
+      if ((t.ke_trans + t.ke_rot) / t.n_flowing < 1e-12) break;
+    }
+    return engine->state();  // with its springs: without them the pile would give way
+  }());
+  return *still;
+}
+
+struct Stillness {
+  double ke = 0;     // kinetic energy per flowing particle (translation + rotation) at the end
+  double first = 0;  // after the first chunk
+  double peak = 0;   // its largest value at the end of any chunk
+  double drift = 0;  // largest displacement of a particle over the whole run (unwrapped)
+  double last = 0;   // largest displacement over the last chunk
+};
+
+// Runs `chunks` x 10^4 steps from `state`.
+template <class Space>
+Stillness hold(const EngineSetup& s, const EngineState& state, int chunks) {
+  auto engine = restore_engine<Space>(s, state);
+  const HostParticles& start = state.particles;
+  auto moved = [&](const HostParticles& a, const HostParticles& b) {
+    double most = 0;
+    for (int i = 0; i < a.n; ++i)
+      for (int d = 0; d < 3; ++d) {
+        const double wrap = d < 2 ? s.box.length(d) * (a.image(i, d) - b.image(i, d)) : 0.0;
+        most = std::max(most, std::fabs(a.x(i, d) - b.x(i, d) + wrap));
+      }
+    return most;
+  };
+  Stillness r;
+  HostParticles before = start;
+  for (int k = 0; k < chunks; ++k) {
+    engine->run(10000);
+    const HostParticles now = engine->host_state();
+    const Thermo t = engine->thermo();
+    r.ke = (t.ke_trans + t.ke_rot) / t.n_flowing;
+    if (k == 0) r.first = r.ke;
+    r.peak = std::max(r.peak, r.ke);
+    r.last = moved(now, before);
+    r.drift = moved(now, start);
+    before = now;
+  }
+  return r;
+}
+
+TYPED_TEST(Stability, PileBelowTheAngleOfReposeStaysAtRest) {
+  EngineSetup s;
+  const EngineState& start = pile_at_rest(s);
+  // The paper's law for 10^5 steps (10 tau): the pile neither flows nor creeps. It is not silent:
+  // with no rolling resistance, spheres rocking in their pockets are barely damped, so the kinetic
+  // energy only hovers around 1e-12 per particle (a flowing sphere has ~1e-2).
+  const Stillness paper = hold<TypeParam>(s, start, 10);
+  this->RecordProperty("paper_ke_peak", std::to_string(paper.peak));
+  this->RecordProperty("paper_drift", std::to_string(paper.drift));
+  EXPECT_LT(paper.peak, 1e-10) << "the pile set off";
+  EXPECT_LT(paper.drift, 2e-6) << "creep: a particle moved that far over 10^5 steps";
+  // With a weak drag (2 / tau) on top, every mode decays: the kinetic energy keeps falling
+  // exponentially (by 8 orders of magnitude and more in 10 tau) and the positions freeze, so
+  // static equilibrium is a fixed point of the integrator and the spring history: nothing drives
+  // a slow drift.
+  EngineSetup damped = s;
+  damped.viscous_drag = 2.0;
+  const Stillness still = hold<TypeParam>(damped, start, 10);
+  this->RecordProperty("damped_ke", std::to_string(still.ke));
+  EXPECT_LT(still.ke, 1e-20);
+  EXPECT_LT(still.ke, 1e-7 * still.first) << "the decay stalled";
+  EXPECT_LT(still.last, 1e-10) << "positions still change over the last 10^4 steps";
+  EXPECT_LT(still.drift, 1e-6);
 }
 
 }  // namespace repose::test
