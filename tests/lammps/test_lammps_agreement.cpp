@@ -2,14 +2,20 @@
 // from one configuration of the paper's chute: over 1000 steps the Repose-LAMMPS difference in
 // positions and velocities must stay within a small factor of the difference between LAMMPS and
 // LAMMPS started from the same state perturbed by 1e-14, so that only round-off and chaos
-// separate the two codes.
+// separate the two codes; and over 10 tau of flow at 24 degrees, long after chaos has separated
+// the trajectories, the bulk packing fraction, the velocity profile and the mean coordination
+// agree within their statistical errors.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/ChuteScene.hpp"
 #include "core/Engine.hpp"
@@ -59,11 +65,15 @@ std::pair<double, double> difference(const Snapshot& a, const Snapshot& b, const
   return {dx, dv};
 }
 
-Snapshot run_lammps(const std::string& data, const std::string& tag, double perturb, long steps, double floor) {
+// Runs LAMMPS from `data`; returns the final state (and, with every > 0, the dump's path prefix
+// for the snapshots DUMP.STEP).
+Snapshot run_lammps(const std::string& data, const std::string& tag, double perturb, long steps, double floor,
+                    long every = 0) {
   const std::string dump = testing::TempDir() + "/lammps_" + tag + ".dump";
   std::ostringstream cmd;
   cmd << REPOSE_LAMMPS << " -log none -screen none -var data " << data << " -var steps " << steps
-      << " -var theta 24 -var out " << dump << " -var perturb " << perturb << " -var floor " << floor << " -in " << REPOSE_LAMMPS_INPUT;
+      << " -var theta 24 -var out " << dump << " -var perturb " << perturb << " -var floor " << floor
+      << " -var every " << every << " -in " << REPOSE_LAMMPS_INPUT;
   EXPECT_EQ(std::system(cmd.str().c_str()), 0) << cmd.str();
   return read_dump(dump);
 }
@@ -103,6 +113,102 @@ TEST(LammpsAgreement, FirstThousandStepsOfAFlowingChute) {
   EXPECT_GT(dx_ll, 0.0);
   EXPECT_LT(dx_rl, 10.0 * dx_ll + 1e-13);
   EXPECT_LT(dv_rl, 10.0 * dv_ll + 1e-11);
+}
+
+// What is compared in steady flow, from one snapshot: the packing fraction of a bulk slab (sphere
+// volume of the centres in it over its volume), the mean v_x in 1 d bins above the base, and the
+// mean coordination (overlapping pairs, base contacts included, per flowing sphere).
+struct FlowMeasures {
+  std::vector<double> value;  // phi, z, then v_x per bin
+};
+
+FlowMeasures measure(const Snapshot& s, const Scene& start, double radius) {
+  const double lx = start.box.length(0), ly = start.box.length(1), z0 = start.base_top;
+  const int bins = 8;
+  std::vector<double> vx(bins, 0.0), count(bins, 0.0);
+  double in_slab = 0;
+  std::vector<std::array<double, 4>> all;  // x, y, z, radius: flowing, then base
+  for (const auto& [id, st] : s) {
+    const double h = st.x[2] - z0;
+    if (h >= 2 && h < 6) ++in_slab;
+    const int b = int(std::floor(h));
+    if (b >= 0 && b < bins) { vx[b] += st.v[0]; ++count[b]; }
+    all.push_back({st.x[0], st.x[1], st.x[2], radius});
+  }
+  const HostParticles& p = start.particles;
+  for (int i = 0; i < p.n; ++i)
+    if (p.flag(i) == Frozen) all.push_back({p.x(i, 0), p.x(i, 1), p.x(i, 2), p.radius(i)});
+  long ends = 0;  // contact ends on flowing spheres
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = i + 1; j < all.size(); ++j) {
+      double dx = all[i][0] - all[j][0], dy = all[i][1] - all[j][1];
+      dx -= lx * std::round(dx / lx);
+      dy -= ly * std::round(dy / ly);
+      const double dz = all[i][2] - all[j][2], sigma = all[i][3] + all[j][3];
+      if (dx * dx + dy * dy + dz * dz < sigma * sigma) ends += j < s.size() ? 2 : 1;
+    }
+  FlowMeasures m;
+  m.value.push_back(in_slab * (4.0 / 3.0 * M_PI * radius * radius * radius) / (lx * ly * 4.0));
+  m.value.push_back(double(ends) / double(s.size()));
+  for (int b = 0; b < bins; ++b) m.value.push_back(count[b] > 0 ? vx[b] / count[b] : 0.0);
+  return m;
+}
+
+// Mean and standard error of each measure over the snapshots.
+std::pair<std::vector<double>, std::vector<double>> mean_and_error(const std::vector<FlowMeasures>& ms) {
+  const std::size_t k = ms[0].value.size(), n = ms.size();
+  std::vector<double> mean(k, 0.0), err(k, 0.0);
+  for (const auto& m : ms) for (std::size_t q = 0; q < k; ++q) mean[q] += m.value[q] / double(n);
+  for (const auto& m : ms) for (std::size_t q = 0; q < k; ++q) err[q] += std::pow(m.value[q] - mean[q], 2);
+  for (std::size_t q = 0; q < k; ++q) err[q] = std::sqrt(err[q] / double(n - 1) / double(n));
+  return {mean, err};
+}
+
+TEST(LammpsAgreement, SteadyFlowStatisticsAt24Degrees) {
+  // The paper's box with 2000 spheres (about 9 d deep), 5 tau after release at 24 degrees; then
+  // 20 tau more in each code from the same file, sampled every tau (chaos decorrelates the two
+  // trajectories within about 1 tau, test FirstThousandSteps).
+  ChuteSpec spec;
+  spec.n_flowing = 2000;
+  Scene scene = build_chute(spec);
+  EngineSetup s;
+  s.box = scene.box;
+  s.walls = scene.walls(s.params);
+  s.gravity = {1.0, 24.0};
+  {
+    auto pre = make_engine<Kokkos::DefaultHostExecutionSpace>(s, scene.particles);
+    pre->run(50000);
+    scene.particles = pre->host_state();
+  }
+  const std::string data = testing::TempDir() + "/chute_steady.data";
+  write_lammps_data(data, scene, scene.floor_z - 1.0, 60.0);
+  const Scene start = read_lammps_data(data);
+  const long every = 10000, samples = 20;
+  const double radius = spec.radius_min;
+
+  std::vector<FlowMeasures> repose, lammps;
+  auto engine = make_engine<Kokkos::DefaultHostExecutionSpace>(s, start.particles);
+  for (long k = 1; k <= samples; ++k) {
+    engine->run(every);
+    repose.push_back(measure(from_particles(engine->host_state()), scene, radius));
+  }
+  run_lammps(data, "steady", 0.0, every * samples, scene.floor_z, every);
+  for (long k = 1; k <= samples; ++k)
+    lammps.push_back(measure(read_dump(testing::TempDir() + "/lammps_steady.dump." + std::to_string(k * every)), scene, radius));
+
+  const auto [mr, er] = mean_and_error(repose);
+  const auto [ml, el] = mean_and_error(lammps);
+  const char* names[] = {"phi(bulk)", "z"};
+  for (std::size_t q = 0; q < mr.size(); ++q) {
+    const std::string name = q < 2 ? names[q] : "v_x(" + std::to_string(q - 2) + " d)";
+    const double sigma = std::sqrt(er[q] * er[q] + el[q] * el[q]);
+    std::printf("%-10s Repose %.4f +- %.4f  LAMMPS %.4f +- %.4f  (%.1f sigma)\n", name.c_str(), mr[q], er[q], ml[q], el[q],
+                std::fabs(mr[q] - ml[q]) / sigma);
+    RecordProperty(name + "_repose", std::to_string(mr[q]));
+    RecordProperty(name + "_lammps", std::to_string(ml[q]));
+    EXPECT_LT(std::fabs(mr[q] - ml[q]), 4 * sigma) << name;
+  }
+  EXPECT_GT(mr.back(), 0.5) << "the layer should flow";
 }
 
 }  // namespace repose::test
