@@ -10,9 +10,12 @@ import subprocess
 
 import numpy as np
 
-COLUMNS = ["sweep", "kn", "gamma_n", "dt", "tc_over_dt", "rate", "wall_per_tau", "e_error", "tc_error", "ledger", "overlap"]
+COLUMNS = ["sweep", "kn", "gamma_n", "dt", "tc_over_dt", "rate", "wall_per_tau", "e_error", "tc_error", "ledger", "overlap",
+           "phi", "phi_se", "v_top", "v_top_se"]
 ERRORS = [("e_error", "restitution error (binary impact)"), ("tc_error", "contact-time error"),
-          ("ledger", "energy-ledger residual per tau"), ("overlap", "mean overlap / d")]
+          ("ledger", "energy-ledger residual per tau"), ("overlap", "mean overlap / d"),
+          ("phi_error", "bulk packing fraction: |difference| from the sweep's converged end"),
+          ("v_top_error", "top-of-layer velocity: |difference| / converged value")]
 
 
 def read(source):
@@ -26,6 +29,22 @@ def read(source):
     return text, rows
 
 
+def add_flow_errors(rows):
+    """Each point's flow measures against its sweep's converged end (t_c/dt = 200; k_n = 2e7), and
+    the spread of the default point over the chutes of the "seed" rows (the realisation noise)."""
+    ref = {"dt": max((r for r in rows if r["sweep"] == "dt"), key=lambda r: r["tc_over_dt"]),
+           "kn": max((r for r in rows if r["sweep"] == "kn"), key=lambda r: r["kn"])}
+    for r in rows:
+        if r["sweep"] in ref:
+            r["phi_error"] = abs(r["phi"] - ref[r["sweep"]]["phi"])
+            r["v_top_error"] = abs(r["v_top"] - ref[r["sweep"]]["v_top"]) / ref[r["sweep"]]["v_top"]
+    same = [r for r in rows if r["sweep"] == "seed"] + [r for r in rows if is_default(r) and r["sweep"] == "dt"]
+    if len(same) < 2:
+        return None
+    phi, v = np.array([r["phi"] for r in same]), np.array([r["v_top"] for r in same])
+    return {"phi": phi.std(ddof=1), "v_top": v.std(ddof=1) / v.mean(), "n": len(same)}
+
+
 def is_default(r):
     return abs(r["kn"] - 2e5) < 1 and abs(r["tc_over_dt"] - 50) < 1
 
@@ -37,14 +56,23 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     text, rows = read(a.source)
+    noise = add_flow_errors(rows)
     with open(os.path.join(a.out, "speed_error.txt"), "w") as f:
         f.write(text)
-    table = ["| sweep | k_n | t_c/dt | particle-steps/s | wall s per tau | e error | t_c error | ledger per tau | mean overlap / d |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    table = ["| sweep | k_n | t_c/dt | particle-steps/s | wall s per tau | e error | t_c error | ledger per tau | mean overlap / d "
+             "| bulk phi | phi error | v_top | v_top error |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
-        mark = " (default)" if is_default(r) else ""
+        mark = " (default)" if is_default(r) and r["sweep"] != "seed" else ""
+        flow_err = (f"{r['phi_error']:.4f} | {r['v_top']:.3f} +- {r['v_top_se']:.3f} | {100 * r['v_top_error']:.1f}%"
+                    if "phi_error" in r else f"- | {r['v_top']:.3f} +- {r['v_top_se']:.3f} | -")
         table.append(f"| {r['sweep']}{mark} | {r['kn']:.0e} | {r['tc_over_dt']:.0f} | {r['rate']:.2e} | {r['wall_per_tau']:.3g} | "
-                     f"{r['e_error']:.1e} | {r['tc_error']:.1e} | {r['ledger']:.1e} | {r['overlap']:.1e} |")
+                     f"{r['e_error']:.1e} | {r['tc_error']:.1e} | {r['ledger']:.1e} | {r['overlap']:.1e} | "
+                     f"{r['phi']:.4f} +- {r['phi_se']:.4f} | {flow_err} |")
+    if noise:
+        table.append("")
+        table.append(f"Realisation noise (the default point on {noise['n']} random chutes): bulk phi {noise['phi']:.4f}, "
+                     f"v_top {100 * noise['v_top']:.1f}% (standard deviations).")
     with open(os.path.join(a.out, "speed_error.md"), "w") as f:
         f.write("\n".join(table) + "\n")
     print("\n".join(table))
@@ -52,17 +80,19 @@ def main():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(2, 2, figsize=(9, 7))
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
     for ax, (key, label) in zip(axes.flat, ERRORS):
+        if noise and key in ("phi_error", "v_top_error"):
+            ax.axvline(noise[key.replace("_error", "")], color="0.5", ls="--", label="realisation noise")
         for sweep, marker in (("dt", "o-"), ("kn", "s-")):
-            pts = [r for r in rows if r["sweep"] == sweep and r[key] > 0]
+            pts = [r for r in rows if r["sweep"] == sweep and r.get(key, 0) > 0]
             if pts:
                 ax.loglog([r[key] for r in pts], [r["wall_per_tau"] for r in pts], marker,
                           label="dt sweep (k_n = 2e5)" if sweep == "dt" else "k_n sweep (t_c/dt = 50)")
-        d = [r for r in rows if is_default(r) and r[key] > 0]
+        d = [r for r in rows if is_default(r) and r.get(key, 0) > 0]
         if d:
             ax.loglog([d[0][key]], [d[0]["wall_per_tau"]], "r*", markersize=14, label="default")
-        ax.set_xlabel(label)
+        ax.set_xlabel(label, fontsize=8)
         ax.set_ylabel("wall seconds per tau (400 spheres)")
         ax.legend(fontsize=7)
     fig.tight_layout()
