@@ -16,6 +16,8 @@ target_link_libraries(bench_scaling PRIVATE repose_core MPI::MPI_C)
 
 add_executable(bench_speed_error bench_speed_error.cpp)
 target_link_libraries(bench_speed_error PRIVATE repose_core)
+target_compile_definitions(bench_speed_error PRIVATE REPOSE_LAMMPS="${REPOSE_LAMMPS_EXECUTABLE}"
+                           REPOSE_LAMMPS_INPUT="${PROJECT_SOURCE_DIR}/tests/lammps/chute.in")
 
 add_executable(bench_event_driven bench_event_driven.cpp)
 target_link_libraries(bench_event_driven PRIVATE repose_core)

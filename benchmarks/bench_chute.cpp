@@ -11,14 +11,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 
 #include "core/ChuteScene.hpp"
 #include "core/LammpsData.hpp"
+#include "LammpsPeer.hpp"
 #include "core/SoftSphereEngine.hpp"
 
 using namespace repose;
@@ -73,29 +71,15 @@ Timing time_repose(const EngineSetup& s, const HostParticles& p, long steps, int
   return t;
 }
 
-struct LammpsRun { double rate = 0; std::map<long, std::array<double, 3>> x; };
+struct LammpsRun { double rate = 0; bench::LammpsDump x; };
 
 LammpsRun time_lammps(const Args& a, const std::string& data, int ranks, long steps, int n_flowing, double floor) {
   const std::string log = a.dir + "/bench_lammps_" + std::to_string(ranks) + ".log";
   const std::string dump = a.dir + "/bench_lammps_" + std::to_string(ranks) + ".dump";
-  std::ostringstream cmd;
-  cmd << "mpirun --allow-run-as-root --oversubscribe -np " << ranks << " " << a.lammps << " -log " << log
-      << " -screen none -var data " << data << " -var steps " << steps << " -var theta 24 -var out " << dump
-      << " -var perturb 0 -var floor " << floor << " -in " << a.input;
-  if (std::system(cmd.str().c_str()) != 0) { std::fprintf(stderr, "LAMMPS failed: %s\n", cmd.str().c_str()); std::exit(1); }
-  std::ifstream in(log);
-  std::string line;
-  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps)");
-  std::smatch m;
-  LammpsRun r;
-  while (std::getline(in, line))
-    if (std::regex_search(line, m, loop)) r.rate = double(n_flowing) * std::stol(m[3]) / std::stod(m[1]);
-  std::ifstream d(dump);
-  while (std::getline(d, line) && line.rfind("ITEM: ATOMS", 0) != 0) {}
-  long id;
-  double x, y, z, vx, vy, vz;
-  while (d >> id >> x >> y >> z >> vx >> vy >> vz) r.x[id] = {x, y, z};
-  return r;
+  std::ostringstream vars;
+  vars << "-var data " << data << " -var steps " << steps << " -var theta 24 -var out " << dump << " -var perturb 0 -var floor " << floor;
+  bench::run_lammps(a.lammps, a.input, ranks, log, vars.str());
+  return {bench::lammps_rate(log, n_flowing), bench::read_lammps_dump(dump)};
 }
 
 double max_difference(const HostParticles& p, const LammpsRun& l, const Box& box) {

@@ -32,8 +32,10 @@ def read(source):
 def add_flow_errors(rows):
     """Each point's flow measures against its sweep's converged end (t_c/dt = 200; k_n = 2e7), and
     the spread of the default point over the chutes of the "seed" rows (the realisation noise)."""
-    ref = {"dt": max((r for r in rows if r["sweep"] == "dt"), key=lambda r: r["tc_over_dt"]),
-           "kn": max((r for r in rows if r["sweep"] == "kn"), key=lambda r: r["kn"])}
+    ref = {}
+    for sweep in {r["sweep"] for r in rows} - {"seed"}:
+        pts = [r for r in rows if r["sweep"] == sweep]
+        ref[sweep] = max(pts, key=(lambda r: r["tc_over_dt"]) if sweep.endswith("dt") else (lambda r: r["kn"]))
     for r in rows:
         if r["sweep"] in ref:
             r["phi_error"] = abs(r["phi"] - ref[r["sweep"]]["phi"])
@@ -43,6 +45,10 @@ def add_flow_errors(rows):
         return None
     phi, v = np.array([r["phi"] for r in same]), np.array([r["v_top"] for r in same])
     return {"phi": phi.std(ddof=1), "v_top": v.std(ddof=1) / v.mean(), "n": len(same)}
+
+
+def fmt(x, spec):
+    return "-" if np.isnan(x) else format(x, spec)
 
 
 def is_default(r):
@@ -67,7 +73,7 @@ def main():
         flow_err = (f"{r['phi_error']:.4f} | {r['v_top']:.3f} +- {r['v_top_se']:.3f} | {100 * r['v_top_error']:.1f}%"
                     if "phi_error" in r else f"- | {r['v_top']:.3f} +- {r['v_top_se']:.3f} | -")
         table.append(f"| {r['sweep']}{mark} | {r['kn']:.0e} | {r['tc_over_dt']:.0f} | {r['rate']:.2e} | {r['wall_per_tau']:.3g} | "
-                     f"{r['e_error']:.1e} | {r['tc_error']:.1e} | {r['ledger']:.1e} | {r['overlap']:.1e} | "
+                     f"{fmt(r['e_error'], '.1e')} | {fmt(r['tc_error'], '.1e')} | {fmt(r['ledger'], '.1e')} | {r['overlap']:.1e} | "
                      f"{r['phi']:.4f} +- {r['phi_se']:.4f} | {flow_err} |")
     if noise:
         table.append("")
@@ -84,12 +90,12 @@ def main():
     for ax, (key, label) in zip(axes.flat, ERRORS):
         if noise and key in ("phi_error", "v_top_error"):
             ax.axvline(noise[key.replace("_error", "")], color="0.5", ls="--", label="realisation noise")
-        for sweep, marker in (("dt", "o-"), ("kn", "s-")):
+        for sweep, marker, name in (("dt", "o-", "dt sweep (k_n = 2e5)"), ("kn", "s-", "k_n sweep (t_c/dt = 50)"),
+                                     ("lammps-dt", "^:", "LAMMPS 2 ranks, dt sweep"), ("lammps-kn", "v:", "LAMMPS 2 ranks, k_n sweep")):
             pts = [r for r in rows if r["sweep"] == sweep and r.get(key, 0) > 0]
             if pts:
-                ax.loglog([r[key] for r in pts], [r["wall_per_tau"] for r in pts], marker,
-                          label="dt sweep (k_n = 2e5)" if sweep == "dt" else "k_n sweep (t_c/dt = 50)")
-        d = [r for r in rows if is_default(r) and r.get(key, 0) > 0]
+                ax.loglog([r[key] for r in pts], [r["wall_per_tau"] for r in pts], marker, label=name)
+        d = [r for r in rows if is_default(r) and r["sweep"] in ("dt", "kn") and r.get(key, 0) > 0]
         if d:
             ax.loglog([d[0][key]], [d[0]["wall_per_tau"]], "r*", markersize=14, label="default")
         ax.set_xlabel(label, fontsize=8)

@@ -1,0 +1,53 @@
+#pragma once
+// Running Debian's LAMMPS as the peer of a benchmark (tests/lammps/chute.in: the paper's model on
+// a LAMMPS data file written by Repose), and reading back its timing and its dumps.
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace repose::bench {
+
+// `lmp ... -in input` on `ranks` MPI ranks with `vars` ("-var NAME VALUE ..."), its log in `log`;
+// exits the benchmark if LAMMPS fails.
+inline void run_lammps(const std::string& lammps, const std::string& input, int ranks, const std::string& log,
+                       const std::string& vars) {
+  std::ostringstream cmd;
+  cmd << "mpirun --allow-run-as-root --oversubscribe --bind-to none -np " << ranks << " " << lammps << " -log " << log
+      << " -screen none " << vars << " -in " << input;
+  if (std::system(cmd.str().c_str()) != 0) {
+    std::fprintf(stderr, "LAMMPS failed: %s\n", cmd.str().c_str());
+    std::exit(1);
+  }
+}
+
+// Particle-steps per second of the last run in a LAMMPS log ("Loop time of T on P procs for S steps").
+inline double lammps_rate(const std::string& log, int n_flowing) {
+  std::ifstream in(log);
+  std::string line;
+  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps)");
+  std::smatch m;
+  double rate = 0;
+  while (std::getline(in, line))
+    if (std::regex_search(line, m, loop)) rate = double(n_flowing) * std::stol(m[3]) / std::stod(m[1]);
+  return rate;
+}
+
+// A dump of `id x y z vx vy vz` (chute.in's format), keyed by LAMMPS id (= Repose gid + 1).
+using LammpsDump = std::map<long, std::array<double, 6>>;
+inline LammpsDump read_lammps_dump(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("ITEM: ATOMS", 0) != 0) {}
+  LammpsDump out;
+  long id;
+  std::array<double, 6> a;
+  while (in >> id >> a[0] >> a[1] >> a[2] >> a[3] >> a[4] >> a[5]) out[id] = a;
+  return out;
+}
+
+}  // namespace repose::bench
