@@ -18,8 +18,9 @@ struct ChuteState {
   int n_flowing = 0;
 };
 
+// Made once and never destroyed: its views must not outlive Kokkos (finalized before statics die).
 const ChuteState& chute() {
-  static const ChuteState state = [] {
+  static const ChuteState* state = new ChuteState([] {
     ChuteState c;
     ChuteSpec spec;
     const Scene scene = build_chute(spec);
@@ -31,8 +32,8 @@ const ChuteState& chute() {
     c.particles = pre->host_state();
     c.n_flowing = spec.n_flowing;
     return c;
-  }();
-  return state;
+  }());
+  return *state;
 }
 
 template <class Space>

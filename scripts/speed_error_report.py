@@ -3,9 +3,10 @@
 writes the markdown table and the Pareto plots (wall time per simulated tau against each error,
 the defaults marked) for docs/performance.md.
 
-Usage: speed_error_report.py BENCH_BINARY_OR_OUTPUT.txt [--out DIR]"""
+Usage: speed_error_report.py BENCH_BINARY_OR_OUTPUT.txt [--out DIR] [--bench-args "--tau 4 ..."]"""
 import argparse
 import os
+import shlex
 import subprocess
 
 import numpy as np
@@ -18,8 +19,9 @@ ERRORS = [("e_error", "restitution error (binary impact)"), ("tc_error", "contac
           ("v_top_error", "top-of-layer velocity: |difference| / converged value")]
 
 
-def read(source):
-    text = open(source).read() if source.endswith(".txt") else subprocess.run([source], capture_output=True, text=True, check=True).stdout
+def read(source, bench_args=""):
+    text = open(source).read() if source.endswith(".txt") else \
+        subprocess.run([source] + shlex.split(bench_args), capture_output=True, text=True, check=True).stdout
     rows = []
     for line in text.splitlines():
         if line.startswith("#") or not line.strip():
@@ -59,9 +61,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("source")
     ap.add_argument("--out", default=".")
+    ap.add_argument("--bench-args", default="", help="arguments for the benchmark binary")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    text, rows = read(a.source)
+    text, rows = read(a.source, a.bench_args)
     noise = add_flow_errors(rows)
     with open(os.path.join(a.out, "speed_error.txt"), "w") as f:
         f.write(text)
