@@ -7,19 +7,37 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <sched.h>
+#include <unistd.h>
 #include <sstream>
 #include <string>
 
 namespace repose::bench {
 
-// `lmp ... -in input` on `ranks` MPI ranks with `vars` ("-var NAME VALUE ..."), its log in `log`;
-// exits the benchmark if LAMMPS fails.
+// Runs `command` with this thread's CPU affinity widened to every online CPU. With OMP_PROC_BIND
+// set, Kokkos' OpenMP start pins the benchmark's main thread to one core, a child inherits that
+// mask and mpirun --bind-to none keeps it: the peer's two ranks then shared one core and ran 25x
+// slower (measured 2026-12-17).
+inline int system_on_all_cpus(const std::string& command) {
+  cpu_set_t mine, all;
+  sched_getaffinity(0, sizeof(mine), &mine);
+  CPU_ZERO(&all);
+  for (long c = 0; c < sysconf(_SC_NPROCESSORS_ONLN); ++c) CPU_SET(c, &all);
+  sched_setaffinity(0, sizeof(all), &all);
+  const int rc = std::system(command.c_str());
+  sched_setaffinity(0, sizeof(mine), &mine);
+  return rc;
+}
+
+// `lmp ... -in input` on `ranks` MPI ranks of one OpenMP thread each, with `vars` ("-var NAME
+// VALUE ..."), its log in `log`; exits the benchmark if LAMMPS fails.
 inline void run_lammps(const std::string& lammps, const std::string& input, int ranks, const std::string& log,
                        const std::string& vars) {
   std::ostringstream cmd;
-  cmd << "mpirun --allow-run-as-root --oversubscribe --bind-to none -np " << ranks << " " << lammps << " -log " << log
+  cmd << "env -u OMP_PLACES -u OMP_PROC_BIND OMP_NUM_THREADS=1 "
+      << "mpirun --allow-run-as-root --oversubscribe --bind-to none -np " << ranks << " " << lammps << " -log " << log
       << " -screen none " << vars << " -in " << input;
-  if (std::system(cmd.str().c_str()) != 0) {
+  if (system_on_all_cpus(cmd.str()) != 0) {
     std::fprintf(stderr, "peer run failed: %s\n", cmd.str().c_str());
     std::exit(1);
   }

@@ -90,8 +90,12 @@ struct ContactKernel {
   // which is what velocity Verlet applies; the half-step velocity alone would make the ledger O(dt).
   struct Accumulator {
     Vec3 f, torque, ft, fd_n, fd_t, td_t;
-    double energy_n = 0, energy_t = 0, max_overlap = 0;
-    int contacts[3] = {0, 0, 0};
+    double energy_n, energy_t, max_overlap;
+    int contacts[3];
+    // Zeroed member by member: a default-initialised aggregate this size is cleared by GCC with
+    // `rep stos`, whose start-up cost was 9% of the kernel (perf, bench_kernels).
+    KOKKOS_INLINE_FUNCTION Accumulator() : f(0, 0, 0), torque(0, 0, 0), ft(0, 0, 0), fd_n(0, 0, 0), fd_t(0, 0, 0),
+        td_t(0, 0, 0), energy_n(0), energy_t(0), max_overlap(0), contacts{0, 0, 0} {}
     KOKKOS_INLINE_FUNCTION void add_owned(const ContactForce& c) { energy_n += c.energy_n; energy_t += c.energy_t; }
   };
 

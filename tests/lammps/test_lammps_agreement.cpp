@@ -7,6 +7,7 @@
 // agree within their statistical errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -154,14 +155,34 @@ FlowMeasures measure(const Snapshot& s, const Scene& start, double radius) {
   return m;
 }
 
-// Mean and standard error of each measure over the snapshots.
-std::pair<std::vector<double>, std::vector<double>> mean_and_error(const std::vector<FlowMeasures>& ms) {
+// Mean of each measure over the snapshots, and the variance of each series about its mean.
+struct SeriesStats {
+  std::vector<double> mean, var;
+};
+
+SeriesStats series_stats(const std::vector<FlowMeasures>& ms) {
   const std::size_t k = ms[0].value.size(), n = ms.size();
-  std::vector<double> mean(k, 0.0), err(k, 0.0);
-  for (const auto& m : ms) for (std::size_t q = 0; q < k; ++q) mean[q] += m.value[q] / double(n);
-  for (const auto& m : ms) for (std::size_t q = 0; q < k; ++q) err[q] += std::pow(m.value[q] - mean[q], 2);
-  for (std::size_t q = 0; q < k; ++q) err[q] = std::sqrt(err[q] / double(n - 1) / double(n));
-  return {mean, err};
+  SeriesStats st{std::vector<double>(k, 0.0), std::vector<double>(k, 0.0)};
+  for (const auto& m : ms) for (std::size_t q = 0; q < k; ++q) st.mean[q] += m.value[q] / double(n);
+  for (const auto& m : ms) for (std::size_t q = 0; q < k; ++q) st.var[q] += std::pow(m.value[q] - st.mean[q], 2) / double(n - 1);
+  return st;
+}
+
+// Lag-1 autocorrelation of measure q, pooled over the two codes' series (each about its own
+// mean). Snapshots one tau apart are not independent (the layer's speed wanders slowly), so
+// the error of a time average is that of an AR(1) series, s^2/n (1 + rho)/(1 - rho), not s^2/n.
+double pooled_lag1(const std::vector<FlowMeasures>& a, const std::vector<FlowMeasures>& b,
+                   const SeriesStats& sa, const SeriesStats& sb, std::size_t q) {
+  double num = 0, den = 0;
+  for (const auto* run : {&a, &b}) {
+    const double m = (run == &a ? sa : sb).mean[q];
+    for (std::size_t t = 0; t < run->size(); ++t) {
+      const double x = (*run)[t].value[q] - m;
+      den += x * x;
+      if (t + 1 < run->size()) num += x * ((*run)[t + 1].value[q] - m);
+    }
+  }
+  return den > 0 ? std::clamp(num / den, 0.0, 0.9) : 0.0;
 }
 
 TEST(LammpsAgreement, SteadyFlowStatisticsAt24Degrees) {
@@ -196,19 +217,20 @@ TEST(LammpsAgreement, SteadyFlowStatisticsAt24Degrees) {
   for (long k = 1; k <= samples; ++k)
     lammps.push_back(measure(read_dump(testing::TempDir() + "/lammps_steady.dump." + std::to_string(k * every)), scene, radius));
 
-  const auto [mr, er] = mean_and_error(repose);
-  const auto [ml, el] = mean_and_error(lammps);
+  const SeriesStats r = series_stats(repose), l = series_stats(lammps);
   const char* names[] = {"phi(bulk)", "z"};
-  for (std::size_t q = 0; q < mr.size(); ++q) {
+  for (std::size_t q = 0; q < r.mean.size(); ++q) {
     const std::string name = q < 2 ? names[q] : "v_x(" + std::to_string(q - 2) + " d)";
-    const double sigma = std::sqrt(er[q] * er[q] + el[q] * el[q]);
-    std::printf("%-10s Repose %.4f +- %.4f  LAMMPS %.4f +- %.4f  (%.1f sigma)\n", name.c_str(), mr[q], er[q], ml[q], el[q],
-                std::fabs(mr[q] - ml[q]) / sigma);
-    RecordProperty(name + "_repose", std::to_string(mr[q]));
-    RecordProperty(name + "_lammps", std::to_string(ml[q]));
-    EXPECT_LT(std::fabs(mr[q] - ml[q]), 4 * sigma) << name;
+    const double rho = pooled_lag1(repose, lammps, r, l, q), inflate = (1 + rho) / (1 - rho);
+    const double er = std::sqrt(r.var[q] / samples * inflate), el = std::sqrt(l.var[q] / samples * inflate);
+    const double sigma = std::sqrt(er * er + el * el), diff = std::fabs(r.mean[q] - l.mean[q]);
+    std::printf("%-10s Repose %.4f +- %.4f  LAMMPS %.4f +- %.4f  lag-1 corr %.2f  (%.1f sigma)\n", name.c_str(),
+                r.mean[q], er, l.mean[q], el, rho, diff / sigma);
+    RecordProperty(name + "_repose", std::to_string(r.mean[q]));
+    RecordProperty(name + "_lammps", std::to_string(l.mean[q]));
+    EXPECT_LT(diff, 4 * sigma) << name;
   }
-  EXPECT_GT(mr.back(), 0.5) << "the layer should flow";
+  EXPECT_GT(r.mean.back(), 0.5) << "the layer should flow";
 }
 
 }  // namespace repose::test

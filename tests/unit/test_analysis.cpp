@@ -104,7 +104,10 @@ TYPED_TEST(Analysis, CoordinationAndForceDistributionMatchBruteForce) {
     const SampleView<TypeParam> view = chute.advance(700);
     const HostParticles h = chute.host();
     const auto contacts = brute_contacts(h, chute.setup.box, chute.setup.params.kn);
-    ASSERT_GT(contacts.size(), 100u);
+    // The undamped pile dilates as it flows: 247 contacts at the first sample and 96 to 133 at the
+    // last, depending on the rounding (default or -march=native build). 50 keeps every sample a
+    // real comparison; the total over the samples is checked below.
+    ASSERT_GT(contacts.size(), 50u);
     int n_flowing = 0;
     for (int i = 0; i < h.n; ++i) n_flowing += h.flag(i) != Frozen;
     double ff = 0, fb = 0, sum = 0;
