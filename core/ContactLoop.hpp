@@ -105,7 +105,8 @@ struct ContactKernel {
       return;
     }
     Accumulator acc;
-    for (int k = 0; k < list.count(i); ++k) pair(i, k, acc);
+    const int lower = list.lower(i);
+    for (int k = 0; k < list.count(i); ++k) pair(i, k, k >= lower, acc);
     if constexpr (HasWalls)
       for (int w = 0; w < walls.count; ++w) wall(i, w, acc);
     acc.f += p.mass(i) * gravity;
@@ -131,9 +132,9 @@ struct ContactKernel {
     stats.dissipated(i, 2) -= (dot(acc.ft, v_full) + dot(acc.torque, w_full)) * dt;
   }
 
-  KOKKOS_FORCEINLINE_FUNCTION void pair(int i, int k, Accumulator& acc) const {
+  // i_first: i has the lower global id of the pair, whose force is then evaluated as on i.
+  KOKKOS_FORCEINLINE_FUNCTION void pair(int i, int k, bool i_first, Accumulator& acc) const {
     const int j = list.neigh(i, k);
-    const bool i_first = p.gid(i) < p.gid(j);
     const int a = i_first ? i : j, b = i_first ? j : i;
     Vec3 del = load3(p.x, a) - load3(p.x, b);
     box.minimum_image(del);

@@ -34,6 +34,9 @@ struct NeighborList {
 
   View<int**> neigh;                // neigh(i, k): local index of i's k-th neighbour
   View<int*> count;                 // number of neighbours of i (0 for frozen particles)
+  // How many of i's neighbours have a lower global id than i: rows are sorted, so these come
+  // first, and the contact kernel knows which side of a pair it is on without loading gid(j).
+  View<int*> lower;
   View<std::int64_t**> partner;     // global id of neigh(i, k): the key of the history
   View<double** [3]> shear;         // tangential spring of the pair (i, neigh(i, k))
 
@@ -209,7 +212,8 @@ struct NeighborList {
 
   // Insertion sort of each row by partner global id: the canonical order of the force sum.
   void sort_rows(const Particles<Space>& p) {
-    auto nl = neigh; auto cnt = count; auto gid = p.gid;
+    ensure(lower, "lower", p.n);
+    auto nl = neigh; auto cnt = count; auto gid = p.gid; auto low = lower;
     Kokkos::parallel_for("repose::neighbor_sort", Kokkos::RangePolicy<Space>(0, p.n), KOKKOS_LAMBDA(int i) {
       for (int a = 1; a < cnt(i); ++a) {
         const int j = nl(i, a);
@@ -218,6 +222,9 @@ struct NeighborList {
         for (; b >= 0 && gid(nl(i, b)) > key; --b) nl(i, b + 1) = nl(i, b);
         nl(i, b + 1) = j;
       }
+      int below = 0;
+      while (below < cnt(i) && gid(nl(i, below)) < gid(i)) ++below;
+      low(i) = below;
     });
   }
 
@@ -254,7 +261,7 @@ struct NeighborList {
   // Memory held by the list, its history and the spare set.
   std::size_t bytes() const {
     return neigh.span() * sizeof(int) + (partner.span() + old_partner_.span()) * sizeof(std::int64_t) +
-           (shear.span() + old_shear_.span()) * sizeof(double) + (count.span() + old_count_.span()) * sizeof(int) +
+           (shear.span() + old_shear_.span()) * sizeof(double) + (count.span() + old_count_.span() + lower.span()) * sizeof(int) +
            (cell_of_.span() + cell_count_.span() + cell_start_.span() + cell_members_.span()) * sizeof(int);
   }
 

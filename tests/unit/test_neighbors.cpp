@@ -63,12 +63,17 @@ TYPED_TEST(Neighbors, MatchesBruteForceAndIsSortedByGid) {
   auto& list = engine.neighbor_list();
   auto neigh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neigh);
   auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.count);
+  auto lower = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.lower);
   std::set<std::pair<int, int>> found;
-  for (int i = 0; i < p.n; ++i)
+  for (int i = 0; i < p.n; ++i) {
+    int below = 0;  // partners with a lower gid than i: the kernel's side of each pair
     for (int k = 0; k < count(i); ++k) {
       found.insert({i, neigh(i, k)});
       if (k > 0) EXPECT_LT(p.gid(neigh(i, k - 1)), p.gid(neigh(i, k))) << "row " << i << " not in gid order";
+      below += p.gid(neigh(i, k)) < p.gid(i);
     }
+    EXPECT_EQ(lower(i), below) << "row " << i;
+  }
   const auto truth = brute_force_pairs<TypeParam>(p, s.box, s.skin);
   EXPECT_GT(truth.size(), 1000u);
   EXPECT_EQ(found, truth);
