@@ -4,8 +4,9 @@
 # the same instruction sets. GPU builds are left alone: nvcc and hipcc take host flags their own
 # way. Results differ from a baseline build by rounding (fused multiply-adds), so chaotic runs
 # follow another realization; bitwise determinism across thread counts holds within either
-# build. OFF by default: the test suite's realization-sensitive checks are certified on the
-# baseline build only (docs/performance.md, "Compiling for the build machine's CPU").
+# build. The whole test suite passes with it. OFF by default because such binaries do not run
+# on an older CPU (a cluster's compute nodes built for on its login node): build where you run,
+# then turn it on (docs/performance.md, "Compiling for the build machine's CPU").
 set(REPOSE_TARGET_CPU "generic")
 if(REPOSE_NATIVE AND NOT Kokkos_ENABLE_CUDA AND NOT Kokkos_ENABLE_HIP AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   include(CheckCXXCompilerFlag)
