@@ -16,6 +16,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
 #include "core/Pipeline.hpp"
+#include "core/NumberText.hpp"
 
 namespace repose {
 
@@ -285,7 +286,7 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
   const SweepSpec& s = c.sweep;
   log << format(build_info()) << "\n" << describe(c) << "\n"
       << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
-      << (s.fine_below > -90 ? " (" + std::to_string(s.fine_step) + " below " + std::to_string(s.fine_below) + ")" : "")
+      << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
       << s.steady_tolerance << ", stopped below KE/N = " << s.ke_stop << "; theta_r refined by " << s.bisections
       << " bisections; theta_m by raising in steps of " << s.raise_step << " up to " << s.raise_max

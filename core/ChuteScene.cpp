@@ -8,6 +8,7 @@
 
 #include "core/ExecutionSpaces.hpp"
 #include "core/SoftSphereEngine.hpp"
+#include "core/NumberText.hpp"
 
 namespace repose {
 
@@ -138,9 +139,9 @@ Scene build_chute_base(const ChuteSpec& spec, const std::function<void(const std
   scene.has_floor = spec.floor;
   scene.floor_z = -spec.base_band * rb - rb;  // a base-sphere radius below the lowest kept centre
   if (log)
-    log("chute base: " + std::to_string(scene.n_base) + " frozen spheres of diameter " + std::to_string(2 * rb) +
-        ", cut from a poured bed of " + std::to_string(n_bed) + " (patch " + std::to_string(px) + " x " +
-        std::to_string(py) + ", tiled " + std::to_string(tx) + " x " + std::to_string(ty) + ", seed " +
+    log("chute base: " + std::to_string(scene.n_base) + " frozen spheres of diameter " + number_text(2 * rb) +
+        ", cut from a poured bed of " + std::to_string(n_bed) + " (patch " + number_text(px) + " x " +
+        number_text(py) + ", tiled " + std::to_string(tx) + " x " + std::to_string(ty) + ", seed " +
         std::to_string(spec.seed) + ")");
   return scene;
 }
@@ -168,8 +169,8 @@ Scene build_chute(const ChuteSpec& spec, const std::function<void(const std::str
   scene.particles = all;
   if (log)
     log("chute fill: " + std::to_string(spec.n_flowing) + " flowing spheres, radii in [" +
-        std::to_string(spec.radius_min) + ", " + std::to_string(spec.radius_max) + "], lattice spacing " +
-        std::to_string(spacing));
+        number_text(spec.radius_min) + ", " + number_text(spec.radius_max) + "], lattice spacing " +
+        number_text(spacing));
   return scene;
 }
 

@@ -12,6 +12,15 @@ struct ConfigDocument::Impl {
   std::string name;
 };
 
+namespace {
+// "FILE:LINE"; a value that --set put there has no line in the file (toml++ gives line 0), and
+// an absent key of an absent section neither.
+std::string where(const std::string& file, int line, const std::string& set_key) {
+  if (line > 0) return file + ":" + std::to_string(line);
+  return set_key.empty() ? file : file + " (--set " + set_key + ")";
+}
+}  // namespace
+
 struct ConfigTable::Impl {
   const toml::table* table = nullptr;
   std::string section, file;
@@ -19,8 +28,8 @@ struct ConfigTable::Impl {
   std::set<std::string> used;
 
   [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
-    const int at = n ? int(n->source().begin.line) : line;
-    throw ConfigError(file + ":" + std::to_string(at) + ": key '" + section + "." + key + "' " + what);
+    const std::string name = section + "." + key;
+    throw ConfigError(where(file, n ? int(n->source().begin.line) : line, n ? name : "") + ": key '" + name + "' " + what);
   }
   const toml::node* node(const char* key) {
     used.insert(key);
@@ -150,11 +159,9 @@ void ConfigDocument::only_sections(const std::vector<std::string>& sections) con
     const std::string key(k.str());
     bool known = false;
     for (const auto& s : sections) known |= s == key;
-    const int line = int(v.source().begin.line);
-    if (!known)
-      throw ConfigError(impl_->name + ":" + std::to_string(line) + ": '" + key + "' is not a known section (allowed: " + list + ")");
-    if (!v.is_table())
-      throw ConfigError(impl_->name + ":" + std::to_string(line) + ": '" + key + "' must be a table ([" + key + "])");
+    const std::string at = where(impl_->name, int(v.source().begin.line), key);
+    if (!known) throw ConfigError(at + ": '" + key + "' is not a known section (allowed: " + list + ")");
+    if (!v.is_table()) throw ConfigError(at + ": '" + key + "' must be a table ([" + key + "])");
   }
 }
 

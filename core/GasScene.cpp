@@ -6,11 +6,12 @@
 #include <string>
 
 #include "physics/Restitution.hpp"
+#include "core/NumberText.hpp"
 
 namespace repose {
 
 Gas build_gas(const GasSpec& spec) {
-  if (!(spec.phi > 0 && spec.phi < 0.7)) throw std::invalid_argument("gas: phi must lie in (0, 0.7), not " + std::to_string(spec.phi));
+  if (!(spec.phi > 0 && spec.phi < 0.7)) throw std::invalid_argument("gas: phi must lie in (0, 0.7), not " + number_text(spec.phi));
   const int k = spec.cells, n = 4 * k * k * k;
   const double length = std::cbrt(n * pi / (6.0 * spec.phi)), a = length / k;
   Gas gas;

@@ -6,6 +6,7 @@
 
 #include "core/ConfigReader.hpp"
 #include "physics/Restitution.hpp"
+#include "core/NumberText.hpp"
 
 namespace repose {
 
@@ -56,7 +57,7 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
   t.get("raise_step", s.raise_step, 0.001, 45);
   t.get("raise_max", s.raise_max, -90, 90);
   t.get("ke_start", s.ke_start, 0, 1e6);
-  if (s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + std::to_string(s.theta_start) + ")");
+  if (s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + number_text(s.theta_start) + ")");
   if (s.max_windows < s.min_windows) t.fail("max_windows", "must be >= min_windows");
   if (s.ke_start <= s.ke_stop) t.fail("ke_start", "must be above ke_stop");
   t.reject_unknown();
@@ -130,7 +131,7 @@ void read_engine(const ConfigDocument& doc, RunConfig& c) {
   th.get("z_to_soft", s.hybrid.z_to_soft, 0, 100);
   th.get("hold", s.hybrid.hold, 1, 1e6);
   if (s.hybrid.z_to_soft <= s.hybrid.z_to_hard)
-    th.fail("z_to_soft", "must be above z_to_hard (" + std::to_string(s.hybrid.z_to_hard) + "): the hysteresis");
+    th.fail("z_to_soft", "must be above z_to_hard (" + number_text(s.hybrid.z_to_hard) + "): the hysteresis");
   th.reject_unknown();
   if (s.engine != "event_driven" && s.event_driven.periodic_z)
     doc.table("scene").fail("periodic_z", "= true needs engine.kind = 'event_driven' (the soft-sphere engine is periodic "
@@ -311,9 +312,9 @@ std::string describe_engine(const RunConfig& c) {
     o << " (hard spheres, exact flights under gravity; the [contact] law is not used)";
   }
   o << "\n  collision: e = " << r.e
-    << (r.v_bizon > 0 ? ", e(v) = 1 - (1 - e)(v_n / " + std::to_string(r.v_bizon) + ")^(3/4) below it (Bizon)" : std::string(" (constant)"))
-    << (r.mu > 0 ? ", Walton rough spheres mu = " + std::to_string(r.mu) + ", beta0 = " + std::to_string(r.beta0) : std::string(", smooth (no spin exchange)"))
-    << "\n  TC model: " << (r.t_c > 0 ? "collisions within t_c = " + std::to_string(r.t_c) + " of a partner's last are elastic" : std::string("off"))
+    << (r.v_bizon > 0 ? ", e(v) = 1 - (1 - e)(v_n / " + number_text(r.v_bizon) + ")^(3/4) below it (Bizon)" : std::string(" (constant)"))
+    << (r.mu > 0 ? ", Walton rough spheres mu = " + number_text(r.mu) + ", beta0 = " + number_text(r.beta0) : std::string(", smooth (no spin exchange)"))
+    << "\n  TC model: " << (r.t_c > 0 ? "collisions within t_c = " + number_text(r.t_c) + " of a partner's last are elastic" : std::string("off"))
     << "; walls and frozen spheres: infinite mass, the same rule"
     << "\n  contacts for z, P(f) and the network: pairs that collided in the last " << s.event_driven.contact_window
     << " tau, force = impulse / window; run.dt is only the clock of sampling and output";
@@ -343,12 +344,12 @@ std::string describe(const RunConfig& c) {
       << " deg from the line of centres, starting 0.1 radius apart";
   else if (c.scene_kind == "lammps_data")
     o << " from " << c.data_file << " (type 1 flowing, 2 frozen; shear history starts at zero)"
-      << (std::isnan(c.floor_z) ? "; no floor wall" : "; floor wall at z = " + std::to_string(c.floor_z));
+      << (std::isnan(c.floor_z) ? "; no floor wall" : "; floor wall at z = " + number_text(c.floor_z));
   o << "\ncontact: " << s.normal_model << (s.friction ? " with Cundall-Strack friction" : ", frictionless")
     << "\n  kn = " << p.kn << ", kt = " << p.kt << ", gamma_n = " << p.gamma_n << (c.restitution > 0 ? " (from e)" : "")
     << ", gamma_t = " << p.gamma_t << (p.gamma_t == 0.5 * p.gamma_n ? " (= gamma_n/2, LAMMPS' default)" : "")
     << ", mu = " << p.mu
-    << (p.mu_roll > 0 ? ", rolling resistance mu_roll = " + std::to_string(p.mu_roll) + " (torque mu_roll R_eff |F_n|)" : std::string(", no rolling resistance"))
+    << (p.mu_roll > 0 ? ", rolling resistance mu_roll = " + number_text(p.mu_roll) + " (torque mu_roll R_eff |F_n|)" : std::string(", no rolling resistance"))
     << "\n  normal force " << (p.limit_damping ? "clipped at zero (never attractive)" : "may turn attractive at the end of a contact (LAMMPS default)")
     << "\n  frozen (base) partners have infinite mass: m_eff = m_i"
     << describe_engine(c)

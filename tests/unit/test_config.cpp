@@ -43,7 +43,15 @@ TEST(Config, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("[contacts]\nmu = 0.1\n").find("bad.toml:1: 'contacts' is not a known section"), std::string::npos);
   EXPECT_NE(error_of("[run]\nsteps = 1.5\n").find("key 'run.steps' must be an integer"), std::string::npos);
   EXPECT_NE(error_of("[run\nsteps = 1\n").find("bad.toml:1:"), std::string::npos);
-  EXPECT_NE(error_of("", {"contact.mu=abc"}).find("key 'contact.mu' must be a number"), std::string::npos);
+  // A value from --set has no line in the file: the error names the override instead.
+  EXPECT_EQ(error_of("[contact]\nmu = 0.5\n", {"contact.mu=abc"}), "bad.toml (--set contact.mu): key 'contact.mu' must be a number");
+  EXPECT_EQ(error_of("", {"contact.kn=-1.0"}), "bad.toml (--set contact.kn): key 'contact.kn' is -1, allowed range [1e-12, 1e+30]");
+  EXPECT_EQ(error_of("", {"sweep.theta_start=20.0", "sweep.theta_end=22.5"}),
+            "bad.toml (--set sweep.theta_end): key 'sweep.theta_end' must be below theta_start (20)");
+  EXPECT_NE(error_of("", {"contacts.mu=0.1"}).find("bad.toml (--set contacts): 'contacts' is not a known section"), std::string::npos);
+  // A required key of a section the file does not have: the file, no line.
+  EXPECT_EQ(error_of("", {"scene.kind=lammps_data"}).rfind("bad.toml: key 'scene.data_file' is required", 0), 0u)
+      << error_of("", {"scene.kind=lammps_data"});
   EXPECT_NE(error_of("[contact]\nfriction = false\nmu_roll = 0.1\n").find("bad.toml:3: key 'contact.mu_roll' needs friction = true"),
             std::string::npos);
   EXPECT_NE(error_of("[parallel]\npx = 2\n").find("bad.toml:2: key 'parallel.px' is given without parallel.py"), std::string::npos);
