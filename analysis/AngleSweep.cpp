@@ -284,7 +284,9 @@ void assemble(const RunConfig& c, Progress& p) {
 
 SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
   const SweepSpec& s = c.sweep;
-  log << format(build_info()) << "\n" << describe(c) << "\n"
+  RunConfig first_stage = c;  // the sweep sets theta itself: the log's gravity line shows its start
+  first_stage.setup.gravity.theta_deg = s.theta_start;
+  log << format(build_info()) << "\n" << describe(first_stage) << "\n"
       << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
       << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "

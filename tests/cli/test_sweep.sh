@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # `repose sweep` end to end on a small chute: theta lowered 24 -> 6 deg in steps of 6 until the
 # flow stops, theta_r bracketed and bisected, theta raised from the pile at rest until it flows
-# again; checks the bracket arithmetic, that every stopped stage ended below ke_stop and every
-# bracket top still flowed, that theta_m >= theta_r (a pile restarts only above where it
-# stopped), and that `repose plot` makes the sweep's figures and the tau_c fits.
+# again; checks the log's gravity line (the first stage's), the bracket arithmetic, that every
+# stopped stage ended below ke_stop and every bracket top still flowed, that theta_m >= theta_r
+# (a pile restarts only above where it stopped), and that `repose plot` makes the sweep's
+# figures and the tau_c fits.
 #   test_sweep.sh REPOSE_BINARY
 set -euo pipefail
 repose=$1
@@ -14,6 +15,8 @@ cat > "$tmp/sweep.toml" <<TOML
 lx = 8.0
 ly = 5.0
 n_flowing = 400
+[gravity]
+theta = 10.0
 [run]
 thermo_every = 1000
 [analysis]
@@ -36,6 +39,8 @@ TOML
 export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
 "$repose" sweep "$tmp/sweep.toml" > "$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
 grep "theta_r in" "$tmp/log"
+# The sweep sets theta itself: the log's gravity line shows the first stage's, not gravity.theta.
+grep -q "gravity: g = 1 at theta = 24 deg" "$tmp/log" || { echo "log: wrong first-stage gravity line"; grep "gravity:" "$tmp/log"; exit 1; }
 /usr/bin/python3 - "$tmp/sweep.h5" <<'PY'
 import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")
