@@ -80,7 +80,10 @@ class StageRunner {
       if (!raising && st.ke_last < s_.ke_stop) { st.outcome = Outcome::Stopped; break; }
       if (raising && st.ke_last > s_.ke_start) { st.outcome = Outcome::Started; break; }
       if (raising && enough && st.ke_last < s_.ke_stop) { st.outcome = Outcome::Stopped; break; }
-      if (!raising && enough && steady(means)) { st.outcome = Outcome::Steady; break; }
+      if (!raising && enough && kinetic_energy_steady(means, s_.min_windows, s_.steady_tolerance)) {
+        st.outcome = Outcome::Steady;
+        break;
+      }
     }
     out.set_prefix(group);
     analysis->write(out);
@@ -91,12 +94,6 @@ class StageRunner {
     return st;
   }
 
-  bool steady(const std::vector<double>& m) const {
-    const std::size_t n = m.size();
-    if (n < 3) return false;
-    auto rel = [](double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); };
-    return rel(m[n - 1], m[n - 2]) < s_.steady_tolerance && rel(m[n - 2], m[n - 3]) < s_.steady_tolerance;
-  }
 
   void window(Engine& engine, AnalysisStage& analysis, const std::string& group, Stage& st) {
     const long end = engine.step() + s_.window;
@@ -281,6 +278,14 @@ void assemble(const RunConfig& c, Progress& p) {
 }
 
 }  // namespace
+
+bool kinetic_energy_steady(const std::vector<double>& m, int span, double tolerance) {
+  const int n = int(m.size());
+  if (n < std::max(3, span)) return false;
+  auto rel = [](double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); };
+  return rel(m[n - 1], m[n - 2]) < tolerance && rel(m[n - 2], m[n - 3]) < tolerance &&
+         rel(m[n - 1], m[n - std::max(3, span)]) < tolerance;
+}
 
 SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
   const SweepSpec& s = c.sweep;

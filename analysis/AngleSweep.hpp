@@ -7,6 +7,7 @@
 //
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "core/RunConfig.hpp"
 
@@ -17,6 +18,12 @@ struct SweepResult {
   double theta_m_lo = 0, theta_m_hi = 0;  // theta_m in (lo, hi]
   int stages = 0;
 };
+
+// Whether a stage's flow is steady, from its windows' mean kinetic energies: the last two changes
+// between consecutive windows, and the change across the last `span` windows (sweep.min_windows),
+// each below `tolerance`, relative. The span check is what tells a steady flow from one still
+// slowing down by a little per window.
+bool kinetic_energy_steady(const std::vector<double>& window_means, int span, double tolerance);
 
 // Runs the whole protocol; writes c.output (atomically, at the end) with a group per stage
 // (/sweep/stage_K: thermo, analysis, its windows' cumulative analysis, outcome). The protocol's
