@@ -80,6 +80,9 @@ def fit_vf(x, tau):
 def sweep_figures(f, out, stem, save, plt):
     sw = f["sweep"]
     theta_r = 0.5 * (sw.attrs["theta_r_lo"] + sw.attrs["theta_r_hi"])
+    # The sweep writes lo = hi = 0 when the flow never stopped: then there is no theta_r to fit
+    # against, and tau_c is only listed and drawn against theta.
+    stopped = sw.attrs["theta_r_hi"] > sw.attrs["theta_r_lo"]
     stages = sorted((k for k in sw if k.startswith("stage_")), key=lambda k: int(k.split("_")[1]))
     fig, ax = plt.subplots(figsize=(6, 4))
     for k in stages:
@@ -101,8 +104,8 @@ def sweep_figures(f, out, stem, save, plt):
         tau, samples = stage_tau(st, rng)
         if np.isfinite(tau):
             rows.append((st.attrs["theta"], tau, samples))
-    lines = [f"theta_r in [{sw.attrs['theta_r_lo']:.4f}, {sw.attrs['theta_r_hi']:.4f}] deg (fits use the midpoint {theta_r:.4f})",
-             "theta  tau_c  error"]
+    lines = [f"theta_r in [{sw.attrs['theta_r_lo']:.4f}, {sw.attrs['theta_r_hi']:.4f}] deg (fits use the midpoint {theta_r:.4f})"
+             if stopped else "the flow did not stop at any angle of the sweep: no theta_r, so no fits", "theta  tau_c  error"]
     for th, tau, s in rows:
         lines.append(f"{th:.4f}  {tau:.5g}  {np.nanstd(s) if len(s) else float('nan'):.3g}")
     fig, ax = plt.subplots(figsize=(5, 4))
@@ -110,9 +113,9 @@ def sweep_figures(f, out, stem, save, plt):
         th = np.array([r[0] for r in rows])
         tau = np.array([r[1] for r in rows])
         err = np.array([np.nanstd(r[2]) if len(r[2]) else np.nan for r in rows])
-        ax.errorbar(th - theta_r, tau, yerr=err, fmt="o", label=r"$\tau_c$")
-        x = th - theta_r
-        if len(rows) >= 3:
+        x = th - theta_r if stopped else th
+        ax.errorbar(x, tau, yerr=err, fmt="o", label=r"$\tau_c$")
+        if stopped and len(rows) >= 3:
             gamma = fit_power(x, tau)
             a, p, tau0 = fit_vf(x, tau)
             boot = []
@@ -129,10 +132,10 @@ def sweep_figures(f, out, stem, save, plt):
             lines.append(f"power law: gamma = {gamma:.4f} +- {np.nanstd(boot[:, 0]):.4f}")
             lines.append(f"Vogel-Fulcher: A = {a:.4f} +- {np.nanstd(boot[:, 1]):.4f}, p = {p:.4f} +- {np.nanstd(boot[:, 2]):.4f}, tau0 = {tau0:.4g}")
             lines.append(f"(paper: gamma ~ 0.65, A ~ 0.66, p ~ 0.39; {len(boot)} bootstrap fits)")
-        ax.set_xscale("log")
+        ax.set_xscale("log" if stopped else "linear")
         ax.set_yscale("log")
         ax.legend(fontsize=7)
-    ax.set_xlabel(r"$\theta - \theta_r$ [deg]")
+    ax.set_xlabel(r"$\theta - \theta_r$ [deg]" if stopped else r"$\theta$ [deg] (no $\theta_r$: the flow did not stop)")
     ax.set_ylabel(r"$\tau_c$ $[\sqrt{d/g}]$")
     save(fig, out, f"{stem}_tau_c")
     import os
