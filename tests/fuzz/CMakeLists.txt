@@ -29,10 +29,11 @@ target_link_libraries(fuzz_checkpoint PRIVATE ${HDF5_C_LIBRARIES} MPI::MPI_C)
 # Fuzzing in ctest is a fixed number of runs from a fixed seed, so that a CI result repeats.
 set(FUZZ_RUNS 60000 CACHE STRING "fuzzing runs per target in ctest")
 # Behind the seal, HDF5 1.10.8 itself leaks (56 bytes in H5Fopen on a malformed root object
-# header) and asks malloc for absurd sizes (H5C_protect on a malformed header), found by
-# fuzz_checkpoint and kept as cases: for that target leaks are not reported and a huge malloc
-# returns NULL, as it does outside the sanitizer (HDF5 then fails the open, and Repose refuses the
-# file). fuzz_config keeps every check.
+# header), asks malloc for absurd sizes (H5C_protect on a malformed header) and overflows a heap
+# buffer (H5Aopen_by_name on a malformed attribute message), found by fuzz_checkpoint while it
+# resealed its inputs; it no longer does (fuzz_checkpoint.cpp says why), and the first two stay
+# as cases. For that target leaks are not reported and a huge malloc returns NULL, as outside the
+# sanitizer. fuzz_config keeps every check.
 set(asan_config "detect_leaks=1")
 set(asan_checkpoint "detect_leaks=0:allocator_may_return_null=1")
 foreach(t config checkpoint)

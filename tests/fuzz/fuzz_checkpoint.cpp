@@ -1,7 +1,10 @@
 // libFuzzer target: the checkpoint reader's checks (core/CheckpointFile.hpp). Any file must be
-// accepted or refused with a std::runtime_error; nothing else may happen. Inputs of 512 bytes or
-// more have their seal recomputed half of the time, so that the fuzzer also reaches the HDF5
-// layer behind it (which, for a file that passed the seal, is a file Repose itself wrote).
+// accepted or refused with a std::runtime_error; nothing else may happen. The inputs are not
+// resealed: a file that passes the seal (length and 64-bit hash of everything after the user
+// block) is one Repose wrote, and behind the seal Debian's HDF5 1.10.8 is not robust against
+// arbitrary bytes (this target, resealing mutated files, found a leak, absurd allocations and on
+// 2026-12-17 a heap-buffer overflow inside H5Aopen_by_name), which no check of Repose's can
+// prevent. The layers behind the seal are tested on files Repose wrote (test_checkpoint).
 #include <unistd.h>
 
 #include <cstddef>
@@ -19,7 +22,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::ofstream f(path, std::ios::binary | std::ios::trunc);
     f.write(reinterpret_cast<const char*>(data), std::streamsize(size));
   }
-  if (size > repose::checkpoint_userblock && (data[size - 1] & 1)) repose::seal_checkpoint(path);
   try {
     repose::verify_checkpoint(path);
   } catch (const std::runtime_error&) {
