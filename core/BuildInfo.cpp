@@ -1,5 +1,7 @@
 #include "core/BuildInfo.hpp"
 
+#include "ReposeGitHash.h"  // generated at build time: REPOSE_GIT_HASH
+
 #include <hdf5.h>
 #include <mpi.h>
 

@@ -42,10 +42,13 @@ if(Kokkos_ENABLE_CUDA)
   set_source_files_properties(ConfigReader.cpp PROPERTIES COMPILE_OPTIONS --host-only)
 endif()
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE REPOSE_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT REPOSE_GIT_HASH)
-  set(REPOSE_GIT_HASH "unknown")
-endif()
-set_source_files_properties(BuildInfo.cpp PROPERTIES COMPILE_DEFINITIONS
-  "REPOSE_VERSION=\"${PROJECT_VERSION}\";REPOSE_GIT_HASH=\"${REPOSE_GIT_HASH}\";REPOSE_TARGET_CPU=\"${REPOSE_TARGET_CPU}\"")
+# The commit stamp is taken at every build (cmake/ReposeGitHash.cmake), not at configure time.
+set(repose_git_header ${CMAKE_CURRENT_BINARY_DIR}/generated/ReposeGitHash.h)
+add_custom_target(repose_git_hash
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${repose_git_header}
+          -P ${PROJECT_SOURCE_DIR}/cmake/ReposeGitHash.cmake
+  BYPRODUCTS ${repose_git_header} VERBATIM)
+add_dependencies(repose_core repose_git_hash)
+target_include_directories(repose_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set_source_files_properties(BuildInfo.cpp PROPERTIES OBJECT_DEPENDS ${repose_git_header} COMPILE_DEFINITIONS
+  "REPOSE_VERSION=\"${PROJECT_VERSION}\";REPOSE_TARGET_CPU=\"${REPOSE_TARGET_CPU}\"")

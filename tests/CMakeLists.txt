@@ -20,7 +20,7 @@ foreach(backend CUDA OPENMP)
 endforeach()
 
 # The `repose` program end to end (run, output, plot, bad input).
-add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:repose>)
+add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:repose> ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_cli PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=2")
 
 # The analysis stage gives the same results on every host backend (up to reduction rounding).

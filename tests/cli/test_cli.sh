@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # End to end through the `repose` program: a tiny chute run writes a complete HDF5 file whose
 # /thermo rows and final particle count are what the configuration asked for; `repose plot` makes
-# the figures; a bad key exits 2 naming file, line and key, and leaves no output behind.
-#   test_cli.sh REPOSE_BINARY
+# the figures; a bad key exits 2 naming file, line and key, and leaves no output behind; the
+# version line and the output name the commit the binary was built from, as git sees the source.
+#   test_cli.sh REPOSE_BINARY SOURCE_DIR
 set -euo pipefail
 repose=$1
+src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cat > "$tmp/tiny.toml" <<TOML
@@ -40,7 +42,18 @@ with h5py.File(sys.argv[1], "r") as f:
     assert (ids[1:] > ids[:-1]).all()
     assert [b.decode() if isinstance(b, bytes) else b for b in f["particles/all/box"].attrs["boundary"]] == ["periodic", "periodic", "none"]
     print("output ok:", steps, n, "frozen", frozen)
+    print(f.attrs["git_hash"].decode() if isinstance(f.attrs["git_hash"], bytes) else f.attrs["git_hash"], file=open(sys.argv[1] + ".hash", "w"))
 PY
+# The stamp is taken at build time (cmake/ReposeGitHash.cmake): a binary built before the last
+# commit, or from edited files, must say so rather than name a commit it was not built from.
+stamp=$("$repose" --version | sed -n '1s/^Repose [^ ]* (\(.*\))$/\1/p')
+if expected=$(git -C "$src" rev-parse --short HEAD 2>/dev/null); then
+  [[ -z $(git -C "$src" status --porcelain --untracked-files=no) ]] || expected+="-dirty"
+else
+  expected=unknown
+fi
+[[ $stamp == "$expected" ]] || { echo "version names commit '$stamp', the source is at '$expected' (rebuild?)"; exit 1; }
+[[ $(cat "$tmp/tiny.h5.hash") == "$stamp" ]] || { echo "output's git_hash $(cat "$tmp/tiny.h5.hash") != $stamp"; exit 1; }
 "$repose" plot "$tmp/tiny.h5" --out "$tmp/plots" > /dev/null
 [[ -s $tmp/tiny.xdmf ]] || { echo "no XDMF file"; exit 1; }
 for fig in kinetic_energy coordination energy_ledger msd correlations force_distribution profiles mu_of_I; do
