@@ -1,5 +1,8 @@
 """The sweep's figures and fits (imported by repose_plot.py): kinetic energy against time at each
-angle (the paper's Fig. 2), tau_c against theta with the fits tau_c ~ (theta - theta_r)^-gamma
+angle (the paper's Fig. 2), and for every stage that ran the in-situ analysis, overlaid with one
+colour per angle: Delta z^2(t) (Fig. 3), z(t) with base contacts (Fig. 4a), C(t)/C(0) of v_z
+(Fig. 4b) and F(t) (Fig. 4c); P(f) overall, high-z and low-z of the stage with the most
+configurations in both classes (Fig. 6); tau_c against theta with the fits tau_c ~ (theta - theta_r)^-gamma
 and tau_c ~ tau_0 exp(A (theta - theta_r)^-p) (Fig. 7), with error bars from a block bootstrap.
 
 tau_c: the first lag at which C(t)/C(0) of v_z falls below 1/e (linear interpolation between the
@@ -77,6 +80,97 @@ def fit_vf(x, tau):
     return best[1], best[2], best[3]
 
 
+def outcome_of(stage):
+    o = stage.attrs["outcome"]
+    return o.decode() if isinstance(o, bytes) else o
+
+
+def stage_colours(plt, stages):
+    """One colour per stage, by angle (viridis: low angles dark)."""
+    th = [s.attrs["theta"] for s in stages]
+    lo, hi = min(th), max(th)
+    return [plt.cm.viridis(0.0 if hi == lo else (t - lo) / (hi - lo)) for t in th]
+
+
+def overlay(plt, stages, draw, xlabel, ylabel, logx=True, logy=False):
+    """One curve per stage that has data; draw(ax, stage, colour, label) returns False when it has none."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    drawn = 0
+    for st, c in zip(stages, stage_colours(plt, stages)):
+        drawn += bool(draw(ax, st, c, f"{st.attrs['theta']:.2f}"))
+    ax.set_xscale("log" if logx else "linear")
+    ax.set_yscale("log" if logy else "linear")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if drawn:
+        ax.legend(fontsize=6, ncol=2, title=r"$\theta$ [deg]", title_fontsize=7)
+    return fig, ax
+
+
+def draw_msd(ax, st, c, label):
+    if "analysis/msd" not in st:
+        return False
+    m = st["analysis/msd"]
+    ax.plot(m["lag_time"][1:], m["z"][1:], color=c, label=label)
+    return True
+
+
+def draw_vacf(ax, st, c, label):
+    if "analysis/vacf" not in st or not st["analysis/vacf/z"][0] > 0:
+        return False
+    v = st["analysis/vacf"]
+    ax.plot(v["lag_time"][()], v["z"][()] / v["z"][0], color=c, label=label)
+    return True
+
+
+def draw_force_correlation(ax, st, c, label):
+    if "analysis/force_correlation" not in st:
+        return False
+    fc = st["analysis/force_correlation"]
+    ax.plot(fc["lag_time"][1:], fc["total"][1:], color=c, label=label)
+    return True
+
+
+def draw_coordination(ax, st, c, label):
+    ax.plot(st["thermo/time"][()], st["thermo/z_all"][()], color=c, label=label)
+    return True
+
+
+def pf_figure(plt, stages):
+    """P(f) overall, high-z and low-z (the paper's Fig. 6) of the stage whose rarer class has the
+    most configurations, i.e. where both are best sampled; None without P(f) data."""
+    have = [s for s in stages if "analysis/pf" in s]
+    if not have:
+        return None
+    st = max(have, key=lambda s: min(s["analysis/pf/low_z_configurations"][0], s["analysis/pf/high_z_configurations"][0]))
+    p = st["analysis/pf"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for c, lab in (("overall", "all"), ("high_z", "high z"), ("low_z", "low z")):
+        if p[c + "_configurations"][0] > 0:
+            ax.semilogy(p["f"][()], p[c][()], label=f"{lab} ({int(p[c + '_configurations'][0])} configurations)")
+    ax.set_xlabel(r"$f / \langle f \rangle$")
+    ax.set_ylabel(r"$P(f)$")
+    ax.set_title(rf"$\theta$ = {st.attrs['theta']:.2f} deg", fontsize=9)
+    ax.legend(fontsize=7)
+    return fig
+
+
+def stage_figures(f, out, stem, save, plt, stages):
+    fig, ax = overlay(plt, stages, draw_msd, r"$t / \tau$", r"$\Delta z^2$ $[d^2]$", logy=True)
+    save(fig, out, f"{stem}_sweep_msd")
+    fig, ax = overlay(plt, stages, draw_coordination, r"$t / \tau$", "z (with base contacts)", logx=False)
+    ax.axhline(4.0, color="gray", ls="--", lw=0.8)
+    save(fig, out, f"{stem}_sweep_coordination")
+    fig, ax = overlay(plt, stages, draw_vacf, r"$t / \tau$", r"$C(t) / C(0)$, $v_z$")
+    ax.axhline(0, color="gray", lw=0.6)
+    save(fig, out, f"{stem}_sweep_vacf")
+    fig, ax = overlay(plt, stages, draw_force_correlation, r"$t / \tau$", r"$F(t)$, total force")
+    save(fig, out, f"{stem}_sweep_force_correlation")
+    fig = pf_figure(plt, stages)
+    if fig is not None:
+        save(fig, out, f"{stem}_sweep_force_distribution")
+
+
 def sweep_figures(f, out, stem, save, plt):
     sw = f["sweep"]
     theta_r = 0.5 * (sw.attrs["theta_r_lo"] + sw.attrs["theta_r_hi"])
@@ -87,18 +181,18 @@ def sweep_figures(f, out, stem, save, plt):
     fig, ax = plt.subplots(figsize=(6, 4))
     for k in stages:
         st = sw[k]
-        ax.semilogy(st["thermo/time"][()], st["thermo/ke_trans"][()], label=f"{st.attrs['theta']:.2f} ({st.attrs['outcome'].decode() if isinstance(st.attrs['outcome'], bytes) else st.attrs['outcome']})")
+        ax.semilogy(st["thermo/time"][()], st["thermo/ke_trans"][()], label=f"{st.attrs['theta']:.2f} ({outcome_of(st)})")
     ax.set_xlabel(r"$t / \tau$")
     ax.set_ylabel(r"kinetic energy per flowing particle $[m g d]$")
     ax.legend(fontsize=6, ncol=2)
     save(fig, out, f"{stem}_sweep_kinetic_energy")
+    stage_figures(f, out, stem, save, plt, [sw[k] for k in stages])
 
     rng = np.random.default_rng(1)
     rows = []
     for k in stages:
         st = sw[k]
-        outcome = st.attrs["outcome"]
-        outcome = outcome.decode() if isinstance(outcome, bytes) else outcome
+        outcome = outcome_of(st)
         if outcome in ("stopped", "started") or "analysis/vacf" not in st or st.attrs["theta"] <= theta_r:
             continue
         tau, samples = stage_tau(st, rng)

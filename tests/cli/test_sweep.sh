@@ -63,7 +63,7 @@ assert at[round(float(lo), 6)] == "stopped" and at[round(float(hi), 6)] != "stop
 print("sweep ok:", len(stages), "stages; theta_r in", (lo, hi), "theta_m in", (mlo, mhi))
 PY
 "$repose" plot "$tmp/sweep.h5" --out "$tmp/plots" > "$tmp/plot.log" 2>&1 || { cat "$tmp/plot.log"; exit 1; }
-for fig in sweep_kinetic_energy tau_c; do
+for fig in sweep_kinetic_energy sweep_msd sweep_coordination sweep_vacf sweep_force_correlation sweep_force_distribution tau_c; do
   [[ -s $tmp/plots/sweep_$fig.png && -s $tmp/plots/sweep_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
 done
 grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"; cat "$tmp/plots/sweep_tau_c.txt"; exit 1; }
