@@ -42,10 +42,14 @@ def sweep_point(path):
         if not stopped or "analysis/profiles/packing_fraction" not in sw[stopped[0]]:
             sys.exit(f"repose_flow_rule: {path}: no stopped stage with a packing-fraction profile")
         prof = sw[stopped[0]]["analysis/profiles"]
-        z, phi = prof["z"][()], prof["packing_fraction"][()]
+        h = pile_height(prof["z"][()], prof["packing_fraction"][()])
+    return h, 0.5 * (lo + hi), max(0.5 * (hi - lo), 0.01)
+
+
+def pile_height(z, phi):
+    """(integral of phi dz) / phi_bulk, phi_bulk the median of the bins above 80% of the largest."""
     dz = z[1] - z[0] if len(z) > 1 else 1.0
-    bulk = np.median(phi[phi > 0.8 * phi.max()])
-    return phi.sum() * dz / bulk, 0.5 * (lo + hi), max(0.5 * (hi - lo), 0.01)
+    return phi.sum() * dz / np.median(phi[phi > 0.8 * phi.max()])
 
 
 def tan_stop(h, t1, t2, length):

@@ -32,6 +32,9 @@ endif()
 # The flow rule's Pouliquen fit recovers a known law from synthetic sweep outputs.
 add_test(NAME test_flow_rule COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_flow_rule.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_flow_rule PROPERTIES LABELS analysis)
+# The oscillation period of z(t) and the pile height from synthetic run outputs.
+add_test(NAME test_period COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_period.sh ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(test_period PROPERTIES LABELS analysis)
 
 # Runs killed with SIGKILL and resumed from their checkpoints end bit for bit like uninterrupted ones.
 add_test(NAME test_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:repose>)

@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""The period of the oscillation of a chute run's coordination number z(t) (with base contacts),
+and the wave speed it implies if it is the pile's vertical elastic mode (a column on a rigid base
+with a free top: a quarter wavelength over the depth, T = 4 h / c).
+
+T: the peak of the power spectrum of z(t) from /thermo after --after tau (a cubic trend removed,
+a Hann window, the peak refined by a parabola through the three bins around it; periods between
+0.1 and 5 tau are searched). h: the pile's height from the run's packing-fraction profile, as in
+repose_flow_rule.py. With contact.kn in the run's configuration (else the default 2e5) and the
+sphere mass m = 1 (reduced units): c / (d sqrt(k_n / m)), the wave speed in units of the speed
+of a chain of such contacts. docs/results.md: the period scales as h / sqrt(k_n).
+
+Usage: repose_period.py RUN.h5 [RUN.h5 ...] [--after T]"""
+import argparse
+import os
+import sys
+import tomllib
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from repose_flow_rule import pile_height  # noqa: E402
+
+
+def spectral_period(t, x, shortest=0.1, longest=5.0):
+    x = x - np.polyval(np.polyfit(t, x, 3), t)
+    dt = t[1] - t[0]
+    power = np.abs(np.fft.rfft(x * np.hanning(len(x)))) ** 2
+    freq = np.fft.rfftfreq(len(x), dt)
+    band = np.nonzero((freq >= 1.0 / longest) & (freq <= 1.0 / shortest))[0]
+    k = band[np.argmax(power[band])]
+    a, b, c = np.log(power[k - 1:k + 2])
+    shift = 0.5 * (a - c) / (a - 2 * b + c)  # vertex of the parabola through the log powers
+    return 1.0 / ((k + shift) * (freq[1] - freq[0]))
+
+
+def run_period(path, after):
+    with h5py.File(path, "r") as f:
+        if "thermo" not in f or "analysis/profiles/packing_fraction" not in f:
+            sys.exit(f"repose_period: {path} needs /thermo and /analysis/profiles (a chute run with analysis)")
+        t, z = f["thermo/time"][()], f["thermo/z_all"][()]
+        prof = f["analysis/profiles"]
+        h = pile_height(prof["z"][()], prof["packing_fraction"][()])
+        cfg = f.attrs["config"]
+        cfg = tomllib.loads(cfg.decode() if isinstance(cfg, bytes) else cfg)
+    keep = t > after
+    if keep.sum() < 64:
+        sys.exit(f"repose_period: {path}: fewer than 64 thermo rows after t = {after}")
+    period = spectral_period(t[keep], z[keep])
+    kn = cfg.get("contact", {}).get("kn", 2.0e5)
+    c = 4.0 * h / period
+    return period, h, c, c / np.sqrt(kn), kn
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--after", type=float, default=10.0, help="skip the start-up before this time [tau]")
+    a = ap.parse_args()
+    print("# run  k_n  h [d]  T [tau]  c = 4h/T [d/tau]  c / sqrt(k_n/m)")
+    for path in a.runs:
+        period, h, c, ratio, kn = run_period(path, a.after)
+        print(f"{path}  {kn:.4g}  {h:.3f}  {period:.4f}  {c:.2f}  {ratio:.4f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The oscillation period and wave speed of scripts/repose_period.py against outputs made with
+# h5py whose z(t) is a known sinusoid (period 0.7 tau, on a quadratic drift, with noise) over a
+# pile of known height (25 d): T within 0.5%, h exact, c = 4 h / T and c / sqrt(k_n) with the
+# configuration's k_n; a file without profiles is refused with a message and a non-zero exit.
+#   test_period.sh SCRIPT_DIR
+set -euo pipefail
+scripts=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, h5py, numpy as np
+tmp = sys.argv[1]
+rng = np.random.default_rng(3)
+t = np.arange(0.0, 40.0, 0.01)
+z = 3.0 + 0.3 * np.sin(2 * np.pi * t / 0.7 + 0.4) + 0.02 * t - 4e-4 * t ** 2 + 0.1 * rng.standard_normal(len(t))
+for name, profiles in (("run", True), ("bare", False)):
+    with h5py.File(f"{tmp}/{name}.h5", "w") as f:
+        f.attrs["config"] = "[contact]\nkn = 5.0e5\n"
+        f["thermo/time"], f["thermo/z_all"] = t, z
+        if profiles:
+            zb = np.arange(-2.5, 60.0, 1.0)
+            f["analysis/profiles/z"] = zb
+            f["analysis/profiles/packing_fraction"] = np.where((zb > 0) & (zb < 25.0), 0.58, 0.0)
+PY
+out=$(/usr/bin/python3 "$scripts/repose_period.py" "$tmp/run.h5" --after 5)
+echo "$out"
+/usr/bin/python3 - "$out" <<'PY'
+import sys
+row = sys.argv[1].splitlines()[1].split()
+kn, h, period, c, ratio = map(float, row[1:])
+assert kn == 5e5, kn
+assert abs(h - 25.0) < 1e-9, h
+assert abs(period / 0.7 - 1) < 5e-3, period
+assert abs(c / (4 * h / period) - 1) < 1e-3 and abs(ratio / (c / kn ** 0.5) - 1) < 1e-3, (c, ratio)
+PY
+set +e
+/usr/bin/python3 "$scripts/repose_period.py" "$tmp/bare.h5" > "$tmp/bare.log" 2>&1
+rc=$?
+set -e
+[[ $rc -ne 0 ]] && grep -q "needs /thermo and /analysis/profiles" "$tmp/bare.log" || { echo "bare file: exit $rc"; cat "$tmp/bare.log"; exit 1; }
+echo "period ok"
