@@ -5,8 +5,16 @@ colour per angle: Delta z^2(t) (Fig. 3), z(t) with base contacts (Fig. 4a), C(t)
 configurations in both classes (Fig. 6); tau_c against theta with the fits tau_c ~ (theta - theta_r)^-gamma
 and tau_c ~ tau_0 exp(A (theta - theta_r)^-p) (Fig. 7), with error bars from a block bootstrap.
 
-tau_c: the first lag at which C(t)/C(0) of v_z falls below 1/e (linear interpolation between the
-correlator's lags), from the stage's final correlator. Error bars: each stage's windows are the
+tau_c: the decay time of the envelope of C(t)/C(0) of v_z (the reference sheet's definition),
+from the stage's final correlator, taken as the time after which |C(t)| / C(0) stays below 1/e:
+the first lag where E(t) = max over s >= t of |C(s)| / C(0) falls below 1/e (linear
+interpolation between the correlator's lags). For a monotone decay E = C, so tau_c is the first
+crossing of C below 1/e; for a C(t) that oscillates (near theta_r, with the pile's elastic mode,
+docs/results.md) it is the end of the last swing above 1/e, which lies up to half a period before
+the 1/e time of a smooth envelope through the peaks (tests/analysis/test_tau_c.sh). Envelopes
+through the peaks proper were tried and dropped: noise at long lags splits a decay into lobes.
+The first crossing of C itself below 1/e, which ends within the first quarter period of an
+oscillation, is listed beside it as tau_1e. Error bars: each stage's windows are the
 blocks; a bootstrap sample draws as many windows with replacement, sums their correlator sums
 and origins (differences of the cumulative per-window results; lags longer than a window mix
 neighbouring blocks, which the bootstrap then treats as independent) and recomputes tau_c; the
@@ -16,16 +24,25 @@ import numpy as np
 RESAMPLES = 200
 
 
-def tau_of(lag, c):
-    """First crossing of c/c(0) below 1/e, interpolated; nan if none."""
+def envelope(lag, c):
+    """max over s >= t of |c(s)| / c(0), on c's lags."""
+    return lag, np.maximum.accumulate(np.abs(c[::-1]))[::-1] / c[0]
+
+
+def normalised(lag, c):
+    return lag, c / c[0]
+
+
+def tau_of(lag, c, curve=envelope):
+    """First crossing below 1/e of the points curve(lag, c), joined by straight lines; nan if none."""
     if len(c) < 2 or not c[0] > 0:
         return np.nan
-    r = c / c[0]
+    t, r = curve(lag, c)
     below = np.nonzero(r < np.exp(-1.0))[0]
     if len(below) == 0 or below[0] == 0:
         return np.nan
     k = below[0]
-    t0, t1, r0, r1 = lag[k - 1], lag[k], r[k - 1], r[k]
+    t0, t1, r0, r1 = t[k - 1], t[k], r[k - 1], r[k]
     return t0 + (np.exp(-1.0) - r0) * (t1 - t0) / (r1 - r0)
 
 
@@ -197,11 +214,12 @@ def sweep_figures(f, out, stem, save, plt):
             continue
         tau, samples = stage_tau(st, rng)
         if np.isfinite(tau):
-            rows.append((st.attrs["theta"], tau, samples))
+            v = st["analysis/vacf"]
+            rows.append((st.attrs["theta"], tau, samples, tau_of(v["lag_time"][()], v["z"][()], normalised)))
     lines = [f"theta_r in [{sw.attrs['theta_r_lo']:.4f}, {sw.attrs['theta_r_hi']:.4f}] deg (fits use the midpoint {theta_r:.4f})"
-             if stopped else "the flow did not stop at any angle of the sweep: no theta_r, so no fits", "theta  tau_c  error"]
-    for th, tau, s in rows:
-        lines.append(f"{th:.4f}  {tau:.5g}  {np.nanstd(s) if len(s) else float('nan'):.3g}")
+             if stopped else "the flow did not stop at any angle of the sweep: no theta_r, so no fits", "theta  tau_c  error  tau_1e"]
+    for th, tau, s, tau_1e in rows:
+        lines.append(f"{th:.4f}  {tau:.5g}  {np.nanstd(s) if len(s) else float('nan'):.3g}  {tau_1e:.5g}")
     fig, ax = plt.subplots(figsize=(5, 4))
     if rows:
         th = np.array([r[0] for r in rows])

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# tau_c of scripts/repose_sweep.py (the time after which |C(t)| / C(0) stays below 1/e) against
+# closed forms: a pure exponential exp(-t/tau) on a multiple-tau lag grid gives tau, and so does
+# the first crossing tau_1e; a damped oscillation exp(-t/tau) cos(2 pi t / T), T = 0.8, gives the
+# end of its last swing above 1/e: within half a period below tau (the first crossing of
+# exp(-t/tau) |cos| below 1/e after its last peak above it, to 0.01), while tau_1e stops within
+# the first quarter period; a correlation that never decays to 1/e gives nan.
+#   test_tau_c.sh SCRIPT_DIR
+set -euo pipefail
+/usr/bin/python3 - "$1" <<'PY'
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from repose_sweep import tau_of, normalised
+
+# Lags of a p = 8, m = 2 multiple-tau correlator sampled every 0.01 tau: 0..7, then 4 new lags
+# per level at twice the spacing.
+lag = list(range(8))
+step = 2
+while lag[-1] < 2000:
+    lag += [lag[-1] + step * (k + 1) for k in range(4)]
+    step *= 2
+lag = 0.01 * np.array(lag, dtype=float)
+
+tau = 0.5
+c = np.exp(-lag / tau)
+for curve in (None, normalised):
+    got = tau_of(lag, c) if curve is None else tau_of(lag, c, normalised)
+    assert abs(got / tau - 1) < 0.02, (curve, got)
+
+t = np.arange(0.0, 10.0, 0.01)
+tau, period = 1.9, 0.8
+c = np.exp(-t / tau) * np.cos(2 * np.pi * t / period)
+got, first = tau_of(t, c), tau_of(t, c, normalised)
+last_peak = period / 2 * np.floor(tau / (period / 2))  # the last peak of |cos| with exp(-t/tau) > 1/e
+flank = t[(t > last_peak) & (np.abs(c) < np.exp(-1.0))][0]
+assert tau - period / 2 < got <= tau and abs(got - flank) < 1e-2, (got, flank)
+assert first < period / 4, first
+
+assert np.isnan(tau_of(lag, 0.5 + 0.5 * np.exp(-lag)))
+print("tau_c ok: exponential and damped oscillation recovered; tau_1e of the oscillation", round(first, 4))
+PY
