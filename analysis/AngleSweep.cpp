@@ -16,6 +16,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
 #include "core/Pipeline.hpp"
+#include "core/Simulation.hpp"
 #include "core/NumberText.hpp"
 
 namespace repose {
@@ -277,6 +278,24 @@ void assemble(const RunConfig& c, Progress& p) {
   p.result.stages = int(p.stages.size());
 }
 
+RunConfig first_stage(const RunConfig& c) {
+  RunConfig first = c;  // the sweep sets theta itself: the log's gravity line shows its start
+  first.setup.gravity.theta_deg = c.sweep.theta_start;
+  return first;
+}
+
+std::string describe_sweep(const RunConfig& c) {
+  const SweepSpec& s = c.sweep;
+  std::ostringstream log;
+  log << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
+      << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
+      << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
+      << s.steady_tolerance << ", stopped below KE/N = " << s.ke_stop << "; theta_r refined by " << s.bisections
+      << " bisections; theta_m by raising in steps of " << s.raise_step << " up to " << s.raise_max
+      << " until KE/N > " << s.ke_start << "; a checkpoint after every stage (" << c.checkpoint << ")\n";
+  return log.str();
+}
+
 }  // namespace
 
 bool kinetic_energy_steady(const std::vector<double>& m, int span, double tolerance) {
@@ -287,17 +306,14 @@ bool kinetic_energy_steady(const std::vector<double>& m, int span, double tolera
          rel(m[n - 1], m[n - std::max(3, span)]) < tolerance;
 }
 
+void check_sweep(const RunConfig& c, std::ostream& log) {
+  log << describe_sweep(c);
+  check_run(first_stage(c), log);
+}
+
 SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
   const SweepSpec& s = c.sweep;
-  RunConfig first_stage = c;  // the sweep sets theta itself: the log's gravity line shows its start
-  first_stage.setup.gravity.theta_deg = s.theta_start;
-  log << format(build_info()) << "\n" << describe(first_stage) << "\n"
-      << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
-      << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
-      << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
-      << s.steady_tolerance << ", stopped below KE/N = " << s.ke_stop << "; theta_r refined by " << s.bisections
-      << " bisections; theta_m by raising in steps of " << s.raise_step << " up to " << s.raise_max
-      << " until KE/N > " << s.ke_start << "; a checkpoint after every stage (" << c.checkpoint << ")\n";
+  log << format(build_info()) << "\n" << describe(first_stage(c)) << "\n" << describe_sweep(c);
   const Scene scene = make_scene(c, log);
   EngineSetup setup = c.setup;
   setup.box = scene.box;

@@ -32,5 +32,8 @@ bool kinetic_energy_steady(const std::vector<double>& window_means, int span, do
 // c.checkpoint holds where the protocol stands and the engine states it continues from; resume:
 // a killed sweep goes on from its last completed stage, with the same result bit for bit.
 SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume = false);
+// `repose sweep --check`: the sweep's settings and everything its first stage sets up before its
+// first step (check_run), logged; writes nothing.
+void check_sweep(const RunConfig& c, std::ostream& log);
 
 }  // namespace repose

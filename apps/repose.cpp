@@ -1,4 +1,4 @@
-// The `repose` command line: run, info, plot (and --version).
+// The `repose` command line: run, sweep, info, plot (and --version).
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 
@@ -51,14 +51,18 @@ class MpiSession {
   bool on_;
 };
 
-int run_command(const std::string& config, const std::vector<std::string>& overrides, bool resume) {
-  return guarded([&] { repose::run_simulation(repose::load_config(config, overrides), std::cout, resume); });
+int run_command(const std::string& config, const std::vector<std::string>& overrides, bool resume, bool check) {
+  return guarded([&] {
+    const repose::RunConfig c = repose::load_config(config, overrides);
+    check ? repose::check_run(c, std::cout) : void(repose::run_simulation(c, std::cout, resume));
+  });
 }
 
-int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume) {
+int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume, bool check) {
   return guarded([&] {
     if (repose::mpi_world().size > 1) throw repose::ConfigError(config + ": `repose sweep` runs on one process; start it without mpirun");
-    repose::run_sweep(repose::load_config(config, overrides), std::cout, resume);
+    const repose::RunConfig c = repose::load_config(config, overrides);
+    check ? repose::check_sweep(c, std::cout) : void(repose::run_sweep(c, std::cout, resume));
   });
 }
 
@@ -82,11 +86,15 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "override a key, e.g. --set contact.mu=0.3 (repeatable)");
   bool resume = false;
   run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint (output.checkpoint), bit for bit");
+  bool check = false;
+  const std::string check_help = "build and log everything up to the first step (the defaults in force, the scene, the time-step check), then stop; writes nothing";
+  run->add_flag("--check", check, check_help)->excludes("--resume");
 
   auto* sweep = app.add_subcommand("sweep", "the paper's protocol: lower theta stage by stage to the stop angle theta_r, then raise it to theta_m ([sweep] keys, docs/config.md)");
   sweep->add_option("config", config, "configuration file")->required()->check(CLI::ExistingFile);
   sweep->add_option("--set", overrides, "override a key, e.g. --set sweep.step=0.25 (repeatable)");
   sweep->add_flag("--resume", resume, "continue an interrupted sweep from its last completed stage (output.checkpoint), bit for bit");
+  sweep->add_flag("--check", check, check_help)->excludes("--resume");
 
   auto* info = app.add_subcommand("info", "print what this build contains");
   (void)info;
@@ -111,7 +119,7 @@ int main(int argc, char** argv) {
     int code = 0;
     {
       Kokkos::ScopeGuard kokkos(argc, argv);
-      code = app.got_subcommand(run) ? run_command(config, overrides, resume) : sweep_command(config, overrides, resume);
+      code = app.got_subcommand(run) ? run_command(config, overrides, resume, check) : sweep_command(config, overrides, resume, check);
     }
     return mpi.finish(code);
   }

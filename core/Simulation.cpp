@@ -211,7 +211,25 @@ std::string timing_line(const AnalysisStage& analysis, double wall) {
   return o.str();
 }
 
+// Everything a run does before its first step, logged: the configuration, the scene (or the
+// checkpoint), the engine with its time-step check, the analysis stage.
+Pipeline begin_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream& log) {
+  log << format(build_info()) << "\n" << describe(c) << "\n";
+  Pipeline pipe = start_run(c, resume, ck, log);
+  log << "engine: " << pipe.engine->description() << ", " << pipe.engine->host_state().n << " particles\n"
+      << pipe.analysis->describe() << "\n";
+  return pipe;
+}
+
 }  // namespace
+
+void check_run(const RunConfig& c, std::ostream& log_to) {
+  std::ostream null_log(nullptr);
+  std::ostream& log = mpi_world().rank == 0 ? log_to : null_log;
+  Checkpoint ck;
+  begin_run(c, false, ck, log);
+  log << "check: " << c.source << ": the configuration is valid; no step taken, nothing written\n";
+}
 
 // Under MPI every rank steps and reduces, and all ranks write the one output file together
 // (parallel HDF5: each its own particles' rows); rank 0 logs, and writes the checkpoint from the
@@ -220,14 +238,12 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
   const bool root = mpi_world().rank == 0, parallel = mpi_world().size > 1;
   std::ostream null_log(nullptr);
   std::ostream& log = root ? log_to : null_log;
-  log << format(build_info()) << "\n" << describe(c) << "\n";
   Checkpoint ck;
-  Pipeline pipe = start_run(c, resume, ck, log);
+  Pipeline pipe = begin_run(c, resume, ck, log);
   Engine& engine = *pipe.engine;
   AnalysisStage& analysis = *pipe.analysis;
   const HostParticles initial = engine.host_state();
   const int n_particles = initial.n;
-  log << "engine: " << engine.description() << ", " << n_particles << " particles\n" << analysis.describe() << "\n";
 
   const std::string tmp = temporary_name(c.output);
   RunSummary summary;

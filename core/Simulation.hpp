@@ -21,4 +21,9 @@ struct RunSummary {
 // run.checkpoint_every and run.backend), bit for bit as if the run had never stopped.
 RunSummary run_simulation(const RunConfig& config, std::ostream& log, bool resume = false);
 
+// `repose run --check`: builds and logs everything a run sets up before its first step (the
+// scene, the engine and its time-step check, the analysis stage), then stops; writes nothing.
+// Throws what run_simulation throws for a bad configuration or an unstable time step.
+void check_run(const RunConfig& config, std::ostream& log);
+
 }  // namespace repose

@@ -22,6 +22,9 @@ endforeach()
 # The `repose` program end to end (run, output, plot, bad input).
 add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:repose> ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_cli PROPERTIES LABELS cli ENVIRONMENT "OMP_NUM_THREADS=2")
+# Every example configuration passes `repose run --check` (or `sweep --check`) and writes nothing.
+add_test(NAME test_examples COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples.sh $<TARGET_FILE:repose> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(test_examples PROPERTIES LABELS cli)
 
 # The analysis stage gives the same results on every host backend (up to reduction rounding).
 if(Kokkos_ENABLE_SERIAL AND Kokkos_ENABLE_OPENMP)

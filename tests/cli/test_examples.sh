@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Every configuration in examples/ is valid: `repose run --check` (`repose sweep --check` for
+# those with a [sweep] table) builds its scene and engine, passes the time-step check, says so and
+# writes nothing; --check still refuses a time step above t_c/10 (exit 3) and a bad key (exit 2).
+#   test_examples.sh REPOSE_BINARY EXAMPLES_DIR
+set -euo pipefail
+repose=$1
+examples=$2
+tmp=$(mktemp -d)
+log=$(mktemp)
+trap 'rm -rf "$tmp" "$log"' EXIT
+cd "$tmp"  # the examples write under out/: nothing may appear here
+export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
+count=0
+for f in "$examples"/*.toml; do
+  cmd=run
+  grep -q '^\[sweep\]' "$f" && cmd=sweep
+  "$repose" $cmd "$f" --check > "$log" 2>&1 || { echo "$f: $cmd --check failed"; cat "$log"; exit 1; }
+  grep -q "^check: $f: the configuration is valid; no step taken, nothing written$" "$log" || { echo "$f: no check line"; cat "$log"; exit 1; }
+  grep -q "^engine: " "$log" || { echo "$f: the engine was not built"; cat "$log"; exit 1; }
+  [[ -z $(ls -A "$tmp") ]] || { echo "$f: --check wrote $(ls -A "$tmp")"; exit 1; }
+  count=$((count + 1))
+done
+(( count >= 10 )) || { echo "only $count examples found in $examples"; exit 1; }
+set +e
+"$repose" run "$examples/quick_chute.toml" --check --set run.dt=0.002 > "$log" 2>&1
+rc=$?
+set -e
+[[ $rc -eq 3 ]] && grep -q "above t_c/10" "$log" || { echo "dt = 0.002: exit $rc, expected 3"; cat "$log"; exit 1; }
+set +e
+"$repose" run "$examples/quick_chute.toml" --check --set contact.mu_typo=0.3 > "$log" 2>&1
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || { echo "a bad key: exit $rc, expected 2"; cat "$log"; exit 1; }
+[[ -z $(ls -A "$tmp") ]] || { echo "a refused check wrote $(ls -A "$tmp")"; exit 1; }
+echo "examples ok: $count configurations checked"
