@@ -98,6 +98,16 @@ def main():
             analysis_figures(f["analysis"], a.out, stem)
 
 
+def draw_force_distribution(ax, p):
+    """P(f) overall, high-z and low-z (the classes with configurations) from an analysis/pf group."""
+    for c, lab in (("overall", "all"), ("high_z", "high z"), ("low_z", "low z")):
+        if p[c + "_configurations"][0] > 0:
+            ax.semilogy(p["f"][()], p[c][()], label=f"{lab} ({int(p[c + '_configurations'][0])} configurations)")
+    ax.set_xlabel(r"$f / \langle f \rangle$")
+    ax.set_ylabel(r"$P(f)$")
+    ax.legend(fontsize=7)
+
+
 def analysis_figures(an, out, stem):
     if "msd" in an:
         m = an["msd"]
@@ -125,14 +135,8 @@ def analysis_figures(an, out, stem):
         ax.legend()
         save(fig, out, f"{stem}_correlations")
     if "pf" in an:
-        p = an["pf"]
         fig, ax = plt.subplots(figsize=(6, 4))
-        for c, lab in (("overall", "all configurations"), ("high_z", "high z"), ("low_z", "low z")):
-            if p[c + "_configurations"][0] > 0:
-                ax.semilogy(p["f"][()], p[c][()], label=f"{lab} ({int(p[c + '_configurations'][0])})")
-        ax.set_xlabel(r"$f / \langle f \rangle$")
-        ax.set_ylabel(r"$P(f)$")
-        ax.legend()
+        draw_force_distribution(ax, an["pf"])
         save(fig, out, f"{stem}_force_distribution")
     if "profiles" in an:
         pr = an["profiles"]

@@ -124,28 +124,23 @@ def overlay(plt, stages, draw, xlabel, ylabel, logx=True, logy=False):
     return fig, ax
 
 
-def draw_msd(ax, st, c, label):
-    if "analysis/msd" not in st:
-        return False
-    m = st["analysis/msd"]
-    ax.plot(m["lag_time"][1:], m["z"][1:], color=c, label=label)
-    return True
-
-
-def draw_vacf(ax, st, c, label):
-    if "analysis/vacf" not in st or not st["analysis/vacf/z"][0] > 0:
-        return False
-    v = st["analysis/vacf"]
-    ax.plot(v["lag_time"][()], v["z"][()] / v["z"][0], color=c, label=label)
-    return True
-
-
-def draw_force_correlation(ax, st, c, label):
-    if "analysis/force_correlation" not in st:
-        return False
-    fc = st["analysis/force_correlation"]
-    ax.plot(fc["lag_time"][1:], fc["total"][1:], color=c, label=label)
-    return True
+def lag_curve(group, column, normalise=False):
+    """A draw function for overlay(): column of the stage's group against its lags, from the
+    first lag on (a log axis), or from lag 0 divided by its value there."""
+    def draw(ax, st, c, label):
+        if group not in st:
+            return False
+        g = st[group]
+        lag, y = g["lag_time"][()], g[column][()]
+        if normalise:
+            if not y[0] > 0:
+                return False
+            y = y / y[0]
+        else:
+            lag, y = lag[1:], y[1:]
+        ax.plot(lag, y, color=c, label=label)
+        return True
+    return draw
 
 
 def draw_coordination(ax, st, c, label):
@@ -160,28 +155,23 @@ def pf_figure(plt, stages):
     if not have:
         return None
     st = max(have, key=lambda s: min(s["analysis/pf/low_z_configurations"][0], s["analysis/pf/high_z_configurations"][0]))
-    p = st["analysis/pf"]
+    from repose_plot import draw_force_distribution
     fig, ax = plt.subplots(figsize=(6, 4))
-    for c, lab in (("overall", "all"), ("high_z", "high z"), ("low_z", "low z")):
-        if p[c + "_configurations"][0] > 0:
-            ax.semilogy(p["f"][()], p[c][()], label=f"{lab} ({int(p[c + '_configurations'][0])} configurations)")
-    ax.set_xlabel(r"$f / \langle f \rangle$")
-    ax.set_ylabel(r"$P(f)$")
+    draw_force_distribution(ax, st["analysis/pf"])
     ax.set_title(rf"$\theta$ = {st.attrs['theta']:.2f} deg", fontsize=9)
-    ax.legend(fontsize=7)
     return fig
 
 
 def stage_figures(f, out, stem, save, plt, stages):
-    fig, ax = overlay(plt, stages, draw_msd, r"$t / \tau$", r"$\Delta z^2$ $[d^2]$", logy=True)
+    fig, ax = overlay(plt, stages, lag_curve("analysis/msd", "z"), r"$t / \tau$", r"$\Delta z^2$ $[d^2]$", logy=True)
     save(fig, out, f"{stem}_sweep_msd")
     fig, ax = overlay(plt, stages, draw_coordination, r"$t / \tau$", "z (with base contacts)", logx=False)
     ax.axhline(4.0, color="gray", ls="--", lw=0.8)
     save(fig, out, f"{stem}_sweep_coordination")
-    fig, ax = overlay(plt, stages, draw_vacf, r"$t / \tau$", r"$C(t) / C(0)$, $v_z$")
+    fig, ax = overlay(plt, stages, lag_curve("analysis/vacf", "z", normalise=True), r"$t / \tau$", r"$C(t) / C(0)$, $v_z$")
     ax.axhline(0, color="gray", lw=0.6)
     save(fig, out, f"{stem}_sweep_vacf")
-    fig, ax = overlay(plt, stages, draw_force_correlation, r"$t / \tau$", r"$F(t)$, total force")
+    fig, ax = overlay(plt, stages, lag_curve("analysis/force_correlation", "total"), r"$t / \tau$", r"$F(t)$, total force")
     save(fig, out, f"{stem}_sweep_force_correlation")
     fig = pf_figure(plt, stages)
     if fig is not None:
