@@ -14,7 +14,9 @@ docs/results.md) it is the end of the last swing above 1/e, which lies up to hal
 the 1/e time of a smooth envelope through the peaks (tests/analysis/test_tau_c.sh). Envelopes
 through the peaks proper were tried and dropped: noise at long lags splits a decay into lobes.
 The first crossing of C itself below 1/e, which ends within the first quarter period of an
-oscillation, is listed beside it as tau_1e. Error bars: each stage's windows are the
+oscillation, is listed beside it as tau_1e, and so is tau_KE, the e-folding time of the stage's
+kinetic energy (-1 / the slope of a straight line through ln KE(t); negative: a growing flow),
+which unlike tau_c does not follow the pile's elastic period (docs/results.md). Error bars: each stage's windows are the
 blocks; a bootstrap sample draws as many windows with replacement, sums their correlator sums
 and origins (differences of the cumulative per-window results; lags longer than a window mix
 neighbouring blocks, which the bootstrap then treats as independent) and recomputes tau_c; the
@@ -63,6 +65,12 @@ def window_blocks(stage):
         origins.append(o - prev_o)
         prev_s, prev_o = s, o
     return lag, np.array(sums), np.array(origins)
+
+
+def ke_efolding(t, ke):
+    """-1 / slope of the least-squares line through ln ke(t): the decay time (negative: growth)."""
+    slope = np.polyfit(t - t[0], np.log(ke), 1)[0]
+    return -1.0 / slope if slope != 0 else np.inf
 
 
 def stage_tau(stage, rng):
@@ -205,11 +213,12 @@ def sweep_figures(f, out, stem, save, plt):
         tau, samples = stage_tau(st, rng)
         if np.isfinite(tau):
             v = st["analysis/vacf"]
-            rows.append((st.attrs["theta"], tau, samples, tau_of(v["lag_time"][()], v["z"][()], normalised)))
+            rows.append((st.attrs["theta"], tau, samples, tau_of(v["lag_time"][()], v["z"][()], normalised),
+                         ke_efolding(st["thermo/time"][()], st["thermo/ke_trans"][()])))
     lines = [f"theta_r in [{sw.attrs['theta_r_lo']:.4f}, {sw.attrs['theta_r_hi']:.4f}] deg (fits use the midpoint {theta_r:.4f})"
-             if stopped else "the flow did not stop at any angle of the sweep: no theta_r, so no fits", "theta  tau_c  error  tau_1e"]
-    for th, tau, s, tau_1e in rows:
-        lines.append(f"{th:.4f}  {tau:.5g}  {np.nanstd(s) if len(s) else float('nan'):.3g}  {tau_1e:.5g}")
+             if stopped else "the flow did not stop at any angle of the sweep: no theta_r, so no fits", "theta  tau_c  error  tau_1e  tau_KE"]
+    for th, tau, s, tau_1e, tau_ke in rows:
+        lines.append(f"{th:.4f}  {tau:.5g}  {np.nanstd(s) if len(s) else float('nan'):.3g}  {tau_1e:.5g}  {tau_ke:.4g}")
     fig, ax = plt.subplots(figsize=(5, 4))
     if rows:
         th = np.array([r[0] for r in rows])

@@ -4,14 +4,16 @@
 # the first crossing tau_1e; a damped oscillation exp(-t/tau) cos(2 pi t / T), T = 0.8, gives the
 # end of its last swing above 1/e: within half a period below tau (the first crossing of
 # exp(-t/tau) |cos| below 1/e after its last peak above it, to 0.01), while tau_1e stops within
-# the first quarter period; a correlation that never decays to 1/e gives nan.
+# the first quarter period; a correlation that never decays to 1/e gives nan. tau_KE, the
+# kinetic energy's e-folding time, of exp(-t/25) with 10% noise is 25 within 3%, and of a growing
+# energy exp(+t/40) is -40.
 #   test_tau_c.sh SCRIPT_DIR
 set -euo pipefail
 /usr/bin/python3 - "$1" <<'PY'
 import sys
 import numpy as np
 sys.path.insert(0, sys.argv[1])
-from repose_sweep import tau_of, normalised
+from repose_sweep import tau_of, normalised, ke_efolding
 
 # Lags of a p = 8, m = 2 multiple-tau correlator sampled every 0.01 tau: 0..7, then 4 new lags
 # per level at twice the spacing.
@@ -38,5 +40,10 @@ assert tau - period / 2 < got <= tau and abs(got - flank) < 1e-2, (got, flank)
 assert first < period / 4, first
 
 assert np.isnan(tau_of(lag, 0.5 + 0.5 * np.exp(-lag)))
+
+t = np.arange(100.0, 140.0, 0.1)
+ke = 0.3 * np.exp(-t / 25.0) * (1 + 0.1 * np.random.default_rng(5).standard_normal(len(t)))
+assert abs(ke_efolding(t, ke) / 25.0 - 1) < 0.03, ke_efolding(t, ke)
+assert abs(ke_efolding(t, np.exp(t / 40.0)) + 40.0) < 1e-6, ke_efolding(t, np.exp(t / 40.0))
 print("tau_c ok: exponential and damped oscillation recovered; tau_1e of the oscillation", round(first, 4))
 PY
