@@ -335,7 +335,7 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
     log << "resumed from " << c.checkpoint << " after " << p.stages.size() << " stages\n";
   } else {
     p.theta = p.flowing_theta = s.theta_start;
-    pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene.particles, log));
+    pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene, log));
   }
   while (p.phase != Progress::Done) {
     next_stage(c, setup, runner, pipe, p, log);

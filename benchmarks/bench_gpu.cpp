@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "PaperChute.hpp"
-#include "TiledPile.hpp"
+#include "core/SceneEdits.hpp"
 #include "core/ChuteScene.hpp"
 #include "core/SoftSphereEngine.hpp"
 

@@ -16,7 +16,7 @@
 
 #include "core/ChuteScene.hpp"
 #include "core/SoftSphereEngine.hpp"
-#include "TiledPile.hpp"
+#include "core/SceneEdits.hpp"
 
 using namespace repose;
 using Space = Kokkos::DefaultExecutionSpace;

@@ -7,7 +7,7 @@
 // falls for S steps under 20 g at 24 degrees, so that it collapses quickly, and is saved as a
 // checkpoint); later runs with `--state FILE` start from it. Then `--warmup` steps at g = 1 and the
 // timed `--steps`. scripts/bench_scaling.sh runs the table of docs/scaling.md. `--tile KX KY`
-// repeats the saved state KX x KY times in x and y (TiledPile.hpp).
+// repeats the saved state KX x KY times in x and y (core/SceneEdits.hpp).
 //
 //   mpirun -np R bench_scaling [--n 32000] [--steps 1000] [--warmup 1000] [--plain] [--settle S] [--state FILE]
 //                              [--tile KX KY]
@@ -26,7 +26,7 @@
 #include "core/ExecutionSpaces.hpp"
 #include "core/SoftSphereEngine.hpp"
 #include "PaperChute.hpp"
-#include "TiledPile.hpp"
+#include "core/SceneEdits.hpp"
 
 using namespace repose;
 

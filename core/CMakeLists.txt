@@ -16,6 +16,7 @@ add_library(repose_core
   ParticleFrames.cpp
   Pipeline.cpp
   RunConfig.cpp
+  SceneEdits.cpp
   Simulation.cpp
   ../analysis/AngleSweep.cpp
   ../analysis/MakeAnalysis.cpp

@@ -45,6 +45,12 @@ struct Scene {
   double floor_z = 0;   // height of the backstop wall, when has_floor
   bool has_ceiling = false;
   double ceiling_z = 0; // a flat lid facing down (a gas between two walls), when has_ceiling
+  // Springs the scene starts with (kind = "state": those of the run it was taken from), in
+  // EngineState's layout: (gid, partner gid) pairs, their springs, the wall springs per particle.
+  // Empty: every spring starts at zero.
+  std::vector<std::int64_t> history_pairs;
+  std::vector<double> history_shear, wall_shear;
+  bool carries_springs() const { return !history_pairs.empty() || !wall_shear.empty(); }
 
   // The floor as a wall for an EngineSetup (none when !has_floor).
   std::vector<PlaneWall> walls(const ContactParams& params) const;

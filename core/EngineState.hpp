@@ -25,6 +25,9 @@ struct EngineState {
   std::vector<double> last_collision, grid;
   // Hybrid engine: its phase and monitor (HybridEngine::state); empty otherwise.
   std::vector<double> hybrid;
+  // false: the particles' forces are not this run's (a new run started from another run's state,
+  // with other settings); the soft-sphere engine recomputes them before the first step.
+  bool forces_current = true;
 };
 
 }  // namespace repose

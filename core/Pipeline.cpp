@@ -3,14 +3,51 @@
 #include <cmath>
 
 #include "core/BuildInfo.hpp"
+#include "core/Checkpoint.hpp"
 #include "core/ExecutionSpaces.hpp"
 #include "core/GasScene.hpp"
 #include "core/ImpactScene.hpp"
 #include "core/LammpsData.hpp"
+#include "core/SceneEdits.hpp"
 
 namespace repose {
 
-Scene make_scene(const RunConfig& c, std::ostream& log) {
+namespace {
+
+// kind = "state": the particles, springs and geometry of the engine state under group `at` of
+// another run's checkpoint (its forces are recomputed with this run's settings).
+Scene scene_from_state(const RunConfig& c) {
+  const Checkpoint ck = read_checkpoint(c.state_file);
+  const Hdf5Reader in(c.state_file);
+  if (!in.has(c.state_group + "/x"))
+    throw ConfigError(c.source + ": key 'scene.state_group' is '" + c.state_group + "', which " + c.state_file +
+                      " does not hold (a run's checkpoint has '/engine'; a sweep's also '/sweep_progress/flowing')");
+  EngineState st = c.state_group == "/engine" ? ck.state : read_engine_state(in, c.state_group);
+  Scene s;
+  s.box = ck.box;
+  s.has_floor = ck.has_floor;
+  s.floor_z = ck.floor_z;
+  s.has_ceiling = ck.has_ceiling;
+  s.ceiling_z = ck.ceiling_z;
+  s.particles = st.particles;
+  for (int i = 0; i < s.particles.n; ++i)
+    if (s.particles.flag(i) == Frozen) {
+      s.base_top = s.n_base == 0 ? s.particles.x(i, 2) : std::max(s.base_top, s.particles.x(i, 2));
+      ++s.n_base;
+    }
+  s.history_pairs = std::move(st.history_pairs);
+  s.history_shear = std::move(st.history_shear);
+  s.wall_shear = std::move(st.wall_shear);
+  return s;
+}
+
+Scene loaded_scene(const RunConfig& c, std::ostream& log) {
+  if (c.scene_kind == "state") {
+    Scene s = scene_from_state(c);
+    log << "scene: " << s.particles.n << " spheres (" << s.n_base << " frozen) and " << s.history_pairs.size() / 2
+        << " tangential springs from " << c.state_file << " (" << c.state_group << "); forces recomputed\n";
+    return s;
+  }
   if (c.scene_kind == "lammps_data") {
     Scene s = read_lammps_data(c.data_file);
     s.has_floor = !std::isnan(c.floor_z);
@@ -37,6 +74,28 @@ Scene make_scene(const RunConfig& c, std::ostream& log) {
     return s;
   }
   return build_chute(c.chute, [&](const std::string& m) { log << m << "\n"; });
+}
+
+}  // namespace
+
+Scene make_scene(const RunConfig& c, std::ostream& log) {
+  Scene s = loaded_scene(c, log);
+  if (c.replicate[0] * c.replicate[1] > 1) {
+    replicate(s, c.replicate[0], c.replicate[1]);
+    log << "scene: replicated " << c.replicate[0] << " x " << c.replicate[1] << " over the periodic plane: " << s.particles.n
+        << " spheres (" << s.n_base << " frozen) in " << s.box.length(0) << " x " << s.box.length(1) << "\n";
+  }
+  if (c.velocity_noise > 0) {
+    add_velocity_noise(s.particles, c.velocity_noise, c.chute.seed);
+    log << "scene: velocity noise uniform in [-" << c.velocity_noise << ", " << c.velocity_noise
+        << "] added to every flowing sphere (seed " << c.chute.seed << ")\n";
+  }
+  return s;
+}
+
+Pipeline make_pipeline(const RunConfig& c, const EngineSetup& s, const Scene& scene, std::ostream& log) {
+  if (!scene.carries_springs()) return make_pipeline(c, s, scene.particles, log);
+  return make_pipeline(c, s, start_state(scene, s.start_step), log);
 }
 
 namespace {

@@ -14,6 +14,8 @@
 
 namespace repose {
 
+// The scene the configuration describes (built, read from a LAMMPS data file, or taken from
+// another run's checkpoint), replicated and perturbed as asked.
 Scene make_scene(const RunConfig& c, std::ostream& log);
 
 struct Pipeline {
@@ -27,5 +29,7 @@ struct Pipeline {
 // configured backend is not in this build.
 template <class Start>
 Pipeline make_pipeline(const RunConfig& c, const EngineSetup& s, const Start& start, std::ostream& log);
+// A new run from a scene: its particles, and the springs it carries (kind = "state").
+Pipeline make_pipeline(const RunConfig& c, const EngineSetup& s, const Scene& scene, std::ostream& log);
 
 }  // namespace repose

@@ -121,6 +121,8 @@ void read_engine(const ConfigDocument& doc, RunConfig& c) {
   EngineSetup& s = c.setup;
   ConfigTable te = doc.table("engine");
   te.choice("kind", s.engine, {"soft", "event_driven", "hybrid"});
+  if (c.scene_kind == "state" && s.engine != "soft")
+    te.fail("kind", "must be 'soft' for scene.kind = 'state' (the state carries soft-sphere springs)");
   te.reject_unknown();
   ConfigTable th = doc.table("hybrid");
   for (const char* key : {"start", "check_every", "z_to_hard", "z_to_soft", "hold"})
@@ -187,7 +189,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
 
   ConfigTable ts = doc.table("scene");
   std::string preset = "custom";
-  ts.choice("kind", c.scene_kind, {"chute", "lammps_data", "gas", "impact"});
+  ts.choice("kind", c.scene_kind, {"chute", "lammps_data", "state", "gas", "impact"});
   ts.choice("preset", preset, {"custom", "paper", "paper_large"});
   if (preset == "paper") { c.chute.lx = 20; c.chute.ly = 10; c.chute.n_flowing = 8000; }
   if (preset == "paper_large") { c.chute.lx = 100; c.chute.ly = 40; c.chute.n_flowing = 160000; }
@@ -205,10 +207,21 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ts.get("data_file", c.data_file);
   ts.get("floor", c.chute.floor);
   ts.get("floor_z", c.floor_z);
+  ts.get("state_file", c.state_file);
+  ts.get("state_group", c.state_group);
+  ts.get("replicate_x", c.replicate[0], 1, 1e4);
+  ts.get("replicate_y", c.replicate[1], 1, 1e4);
+  ts.get("velocity_noise", c.velocity_noise, 0, 1e6);
   read_gas(ts, c);
   read_impact(ts, c);
   if (c.chute.radius_max < c.chute.radius_min) ts.fail("radius_max", "must be >= radius_min");
   if (c.scene_kind == "lammps_data") ts.require("data_file");
+  if (c.scene_kind == "state") ts.require("state_file");
+  if (c.scene_kind != "state" && ts.has("state_file")) ts.fail("state_file", "is only for kind = 'state'");
+  const bool loaded = c.scene_kind == "state" || c.scene_kind == "lammps_data";
+  if (!loaded && c.velocity_noise > 0) ts.fail("velocity_noise", "is for loaded scenes (kind = 'state' or 'lammps_data'); a built chute has initial_speed");
+  if ((c.scene_kind == "gas" || c.scene_kind == "impact") && c.replicate[0] * c.replicate[1] > 1)
+    ts.fail(ts.has("replicate_x") ? "replicate_x" : "replicate_y", "is for chute scenes (kind = 'chute', 'lammps_data' or 'state')");
   if (c.scene_kind == "chute" && !std::isnan(c.floor_z)) ts.fail("floor_z", "is only for kind = 'lammps_data' (a chute places its floor itself)");
   ts.reject_unknown();
 
@@ -345,6 +358,13 @@ std::string describe(const RunConfig& c) {
   else if (c.scene_kind == "lammps_data")
     o << " from " << c.data_file << " (type 1 flowing, 2 frozen; shear history starts at zero)"
       << (std::isnan(c.floor_z) ? "; no floor wall" : "; floor wall at z = " + number_text(c.floor_z));
+  else if (c.scene_kind == "state")
+    o << " from " << c.state_file << ", group " << c.state_group
+      << " (its particles, box, floor and tangential springs; forces recomputed with this configuration)";
+  if (c.replicate[0] * c.replicate[1] > 1)
+    o << "\n  replicated " << c.replicate[0] << " x " << c.replicate[1] << " over the periodic plane (springs follow their pairs)";
+  if (c.velocity_noise > 0)
+    o << "\n  velocity noise: uniform in [-" << c.velocity_noise << ", " << c.velocity_noise << "] per component, flowing spheres, seed " << c.chute.seed;
   o << "\ncontact: " << s.normal_model << (s.friction ? " with Cundall-Strack friction" : ", frictionless")
     << "\n  kn = " << p.kn << ", kt = " << p.kt << ", gamma_n = " << p.gamma_n << (c.restitution > 0 ? " (from e)" : "")
     << ", gamma_t = " << p.gamma_t << (p.gamma_t == 0.5 * p.gamma_n ? " (= gamma_n/2, LAMMPS' default)" : "")

@@ -21,8 +21,11 @@ struct RunConfig {
   std::string source;         // the file it came from
   std::string text;           // the effective configuration (after --set), stored in the output
   std::string trajectory_text;  // the same without the keys that leave the trajectory unchanged
-  std::string scene_kind = "chute";  // "chute" or "lammps_data"
+  std::string scene_kind = "chute";  // "chute", "lammps_data", "state", "gas" or "impact"
   std::string data_file;
+  std::string state_file, state_group = "/engine";  // kind = "state": a checkpoint and its group
+  int replicate[2] = {1, 1};   // copies of the scene in x and y
+  double velocity_noise = 0;   // loaded scenes: random velocity components in [-s, s] added
   double floor_z = std::numeric_limits<double>::quiet_NaN();  // lammps_data: a floor wall here, if set
   ChuteSpec chute;
   GasSpec gas;                // scene.kind = "gas"
@@ -34,8 +37,8 @@ struct RunConfig {
   int thermo_every = 1000;
   std::string output = "repose.h5";
   std::string checkpoint;      // default: output + ".checkpoint"
-  long checkpoint_every = 0;
-  long snapshot_every = 0;     // steps between particle frames (H5MD + XDMF); the final frame always   // steps between checkpoints (a multiple of thermo_every); 0: only at the end
+  long checkpoint_every = 0;   // steps between checkpoints (a multiple of thermo_every); 0: only at the end
+  long snapshot_every = 0;     // steps between particle frames (H5MD + XDMF); the final frame always
   std::string backend = "default";
   AnalysisSpec analysis;
   SweepSpec sweep;            // used by `repose sweep` only

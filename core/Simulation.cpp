@@ -176,7 +176,7 @@ Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream
   ck.has_ceiling = scene.has_ceiling;
   ck.ceiling_z = scene.ceiling_z;
   ck.config = c.text;
-  return make_pipeline(c, setup, scene.particles, log);
+  return make_pipeline(c, setup, scene, log);
 }
 
 void write_attributes(Hdf5File& out, const RunConfig& c, const Engine& engine) {

@@ -62,6 +62,7 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
     list_.builds = state.builds;
     if (Law::has_history) restore_history(state);
     step_ = state.step;
+    if (!state.forces_current) compute_forces(false);
   }
 
   EngineState state() const override {

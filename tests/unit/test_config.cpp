@@ -57,6 +57,27 @@ TEST(Config, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("[parallel]\npx = 2\n").find("bad.toml:2: key 'parallel.px' is given without parallel.py"), std::string::npos);
 }
 
+TEST(Config, LoadedAndReplicatedScenes) {
+  EXPECT_NE(error_of("[scene]\nkind = \"state\"\n").find("key 'scene.state_file' is required"), std::string::npos);
+  EXPECT_NE(error_of("[scene]\nstate_file = \"a.h5\"\n").find("bad.toml:2: key 'scene.state_file' is only for kind = 'state'"),
+            std::string::npos);
+  EXPECT_NE(error_of("[scene]\nvelocity_noise = 0.1\n").find("bad.toml:2: key 'scene.velocity_noise' is for loaded scenes"),
+            std::string::npos);
+  EXPECT_NE(error_of("[scene]\nkind = \"gas\"\nreplicate_y = 2\n").find("bad.toml:3: key 'scene.replicate_y' is for chute scenes"),
+            std::string::npos);
+  EXPECT_NE(error_of("[scene]\nreplicate_x = 0\n").find("bad.toml:2: key 'scene.replicate_x' is 0, allowed range [1, 10000]"),
+            std::string::npos);
+  EXPECT_NE(error_of("[scene]\nkind = \"state\"\nstate_file = \"a.h5\"\n[engine]\nkind = \"hybrid\"\n")
+                .find("bad.toml:5: key 'engine.kind' must be 'soft' for scene.kind = 'state'"),
+            std::string::npos);
+  const RunConfig c = parse_config("[scene]\nkind = \"state\"\nstate_file = \"a.h5\"\nreplicate_x = 5\nreplicate_y = 4\nvelocity_noise = 1e-3\n", "ok.toml");
+  EXPECT_EQ(c.state_group, "/engine");
+  const std::string d = describe(c);
+  EXPECT_NE(d.find("from a.h5, group /engine (its particles, box, floor and tangential springs; forces recomputed"), std::string::npos) << d;
+  EXPECT_NE(d.find("replicated 5 x 4 over the periodic plane"), std::string::npos) << d;
+  EXPECT_NE(d.find("velocity noise: uniform in [-0.001, 0.001]"), std::string::npos) << d;
+}
+
 TEST(Config, OverridesAndRestitution) {
   const RunConfig c = parse_config("[contact]\nmu = 0.5\n", "x.toml", {"contact.mu=0.3", "gravity.theta=21.5"});
   EXPECT_EQ(c.setup.params.mu, 0.3);
