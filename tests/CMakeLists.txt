@@ -45,6 +45,8 @@ set_tests_properties(test_tau_c PROPERTIES LABELS analysis)
 # Runs killed with SIGKILL and resumed from their checkpoints end bit for bit like uninterrupted ones.
 add_test(NAME test_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_restart PROPERTIES LABELS cli)
+add_test(NAME test_state_scene COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_state_scene.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_state_scene PROPERTIES LABELS cli)
 
 # ParaView opens the particle frames and the contact network (when pvpython is installed:
 # scripts/bootstrap.sh installs Debian's paraview and python3-paraview).
