@@ -9,6 +9,10 @@ a Hann window, the peak refined by a parabola through the three bins around it; 
 repose_flow_rule.py. With contact.kn in the run's configuration (else the default 2e5) and the
 sphere mass m = 1 (reduced units): c / (d sqrt(k_n / m)), the wave speed in units of the speed
 of a chain of such contacts. docs/results.md: the period scales as h / sqrt(k_n).
+Also the oscillation's size, to compare systems of different area: A = sqrt(2) times the rms of
+z(t) (trend removed) in the band 0.7 to 1.3 times the peak frequency (the amplitude of a
+sinusoid), and the rms of z(t) over all frequencies; a mode that spans the system keeps its
+amplitude as the area grows, independent patches shrink it as 1 / sqrt(area).
 
 Usage: repose_period.py RUN.h5 [RUN.h5 ...] [--after T]"""
 import argparse
@@ -23,8 +27,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from repose_flow_rule import pile_height  # noqa: E402
 
 
+def detrended(t, x):
+    return x - np.polyval(np.polyfit(t, x, 3), t)
+
+
 def spectral_period(t, x, shortest=0.1, longest=5.0):
-    x = x - np.polyval(np.polyfit(t, x, 3), t)
+    x = detrended(t, x)
     dt = t[1] - t[0]
     power = np.abs(np.fft.rfft(x * np.hanning(len(x)))) ** 2
     freq = np.fft.rfftfreq(len(x), dt)
@@ -33,6 +41,14 @@ def spectral_period(t, x, shortest=0.1, longest=5.0):
     a, b, c = np.log(power[k - 1:k + 2])
     shift = 0.5 * (a - c) / (a - 2 * b + c)  # vertex of the parabola through the log powers
     return 1.0 / ((k + shift) * (freq[1] - freq[0]))
+
+
+def band_amplitude(t, x, period, width=0.3):
+    """sqrt(2) x the rms of x (trend removed) between (1 -+ width) / period: a sinusoid's amplitude."""
+    spectrum = np.fft.rfft(detrended(t, x))
+    freq = np.fft.rfftfreq(len(x), t[1] - t[0])
+    spectrum[np.abs(freq * period - 1.0) > width] = 0.0
+    return np.sqrt(2.0) * np.std(np.fft.irfft(spectrum, len(x)))
 
 
 def run_period(path, after):
@@ -50,7 +66,8 @@ def run_period(path, after):
     period = spectral_period(t[keep], z[keep])
     kn = cfg.get("contact", {}).get("kn", 2.0e5)
     c = 4.0 * h / period
-    return period, h, c, c / np.sqrt(kn), kn
+    amplitude = band_amplitude(t[keep], z[keep], period)
+    return period, h, c, c / np.sqrt(kn), kn, amplitude, np.std(detrended(t[keep], z[keep]))
 
 
 def main():
@@ -58,10 +75,10 @@ def main():
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--after", type=float, default=10.0, help="skip the start-up before this time [tau]")
     a = ap.parse_args()
-    print("# run  k_n  h [d]  T [tau]  c = 4h/T [d/tau]  c / sqrt(k_n/m)")
+    print("# run  k_n  h [d]  T [tau]  c = 4h/T [d/tau]  c / sqrt(k_n/m)  A_z (band)  rms z")
     for path in a.runs:
-        period, h, c, ratio, kn = run_period(path, a.after)
-        print(f"{path}  {kn:.4g}  {h:.3f}  {period:.4f}  {c:.2f}  {ratio:.4f}")
+        period, h, c, ratio, kn, amplitude, rms = run_period(path, a.after)
+        print(f"{path}  {kn:.4g}  {h:.3f}  {period:.4f}  {c:.2f}  {ratio:.4f}  {amplitude:.4f}  {rms:.4f}")
 
 
 if __name__ == "__main__":

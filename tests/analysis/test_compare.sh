@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# scripts/repose_compare.py against two outputs made with h5py with known answers: N from the
+# frozen flags, the area from the box, KE/N's mean and relative fluctuation (a sinusoid of
+# amplitude 0.02 on 0.2 after a start-up transient that --after skips), z's period (0.75 tau) and
+# band amplitude (0.5 and 0.1), tau_c of an exponential C_z(t) (0.3 and 0.9 tau); the table file
+# and the figure are written; a file without the analysis stage is refused.
+#   test_compare.sh SCRIPT_DIR
+set -euo pipefail
+scripts=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, h5py, numpy as np
+tmp = sys.argv[1]
+t = np.arange(0.0, 30.0, 0.01)
+lag = np.concatenate([[0.0], np.geomspace(0.01, 10.0, 40)])
+for name, n, lx, ly, amp, tau in (("small", 2000, 10.0, 5.0, 0.5, 0.3), ("large", 160000, 100.0, 40.0, 0.1, 0.9)):
+    with h5py.File(f"{tmp}/{name}.h5", "w") as f:
+        f["thermo/time"] = t
+        f["thermo/ke_trans"] = np.where(t < 1.0, 1.0, 0.2 + 0.02 * np.sin(2 * np.pi * t / 0.75))
+        f["thermo/z_all"] = 3.0 + amp * np.sin(2 * np.pi * t / 0.75 + 1.0)
+        f["particles/final/frozen"] = np.concatenate([np.zeros(n, np.int8), np.ones(n // 40, np.int8)])
+        f["particles/all/box/edges"] = np.array([lx, ly, 0.0])
+        f["analysis/vacf/lag_time"], f["analysis/vacf/z"] = lag, 0.04 * np.exp(-lag / tau)
+with h5py.File(f"{tmp}/bare.h5", "w") as f:
+    f["thermo/time"] = t
+PY
+out=$(/usr/bin/python3 "$scripts/repose_compare.py" "$tmp/small.h5" "$tmp/large.h5" --after 2 --out "$tmp/fig" --stem cmp)
+echo "$out"
+/usr/bin/python3 - "$out" <<'PY'
+import sys
+rows = [l.split() for l in sys.argv[1].splitlines()[1:]]
+for row, n, area, amp, tau in zip(rows, (2000, 160000), (50.0, 4000.0), (0.5, 0.1), (0.3, 0.9)):
+    _, N, A, ke, ke_rms, z, T, Az, tc = row
+    assert int(N) == n and abs(float(A) - area) < 1e-9, row
+    assert abs(float(ke) - 0.2) < 1e-3 and abs(float(ke_rms) / (0.1 / 2 ** 0.5) - 1) < 0.02, row
+    assert abs(float(z) - 3.0) < 1e-3 and abs(float(T) / 0.75 - 1) < 5e-3, row
+    assert abs(float(Az) / amp - 1) < 0.02, row
+    assert abs(float(tc) / tau - 1) < 0.05, row
+PY
+for f in cmp.txt cmp.png cmp.pdf; do [[ -s $tmp/fig/$f ]] || { echo "no $f"; exit 1; }; done
+set +e
+/usr/bin/python3 "$scripts/repose_compare.py" "$tmp/bare.h5" --out "$tmp/fig" > "$tmp/bare.log" 2>&1
+rc=$?
+set -e
+[[ $rc -ne 0 ]] && grep -q "has no particles/final/frozen" "$tmp/bare.log" || { echo "bare file: exit $rc"; cat "$tmp/bare.log"; exit 1; }
+echo "compare ok"
