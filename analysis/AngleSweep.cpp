@@ -151,9 +151,7 @@ struct Progress {
 void save(const RunConfig& c, const Scene& scene, const Progress& p) {
   Checkpoint ck;
   ck.state = p.current;
-  ck.box = scene.box;
-  ck.has_floor = scene.has_floor;
-  ck.floor_z = scene.floor_z;
+  keep_geometry(ck, scene);
   ck.config = c.text;
   write_checkpoint(c.checkpoint, ck, [&](Hdf5File& out) {
     const SweepResult& r = p.result;

@@ -65,6 +65,24 @@ HostParticles read_particles(const Hdf5Reader& in, const std::string& at) {
 
 }  // namespace
 
+void keep_geometry(Checkpoint& c, const Scene& s) {
+  c.box = s.box;
+  c.has_floor = s.has_floor;
+  c.floor_z = s.floor_z;
+  c.has_ceiling = s.has_ceiling;
+  c.ceiling_z = s.ceiling_z;
+}
+
+Scene geometry_of(const Checkpoint& c) {
+  Scene s;
+  s.box = c.box;
+  s.has_floor = c.has_floor;
+  s.floor_z = c.floor_z;
+  s.has_ceiling = c.has_ceiling;
+  s.ceiling_z = c.ceiling_z;
+  return s;
+}
+
 void write_engine_state(Hdf5File& out, const std::string& at, const EngineState& s) {
   write_particles(out, at, s.particles);
   const hsize_t n = hsize_t(s.particles.n);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/Box.hpp"
+#include "core/ChuteScene.hpp"
 #include "core/EngineState.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
@@ -25,6 +26,10 @@ struct Checkpoint {
   std::string config;                       // the effective configuration (TOML) of the run
   std::vector<std::vector<double>> thermo;  // the /thermo rows written so far
 };
+
+// The scene's geometry (box, backstop floor, lid) into a checkpoint, and back (no particles).
+void keep_geometry(Checkpoint& c, const Scene& s);
+Scene geometry_of(const Checkpoint& c);
 
 // One engine state under the group `at` (a checkpoint's own is "/engine"; a sweep keeps more).
 void write_engine_state(Hdf5File& out, const std::string& at, const EngineState& s);

@@ -17,18 +17,18 @@ namespace {
 // kind = "state": the particles, springs and geometry of the engine state under group `at` of
 // another run's checkpoint (its forces are recomputed with this run's settings).
 Scene scene_from_state(const RunConfig& c) {
-  const Checkpoint ck = read_checkpoint(c.state_file);
+  Checkpoint ck;
+  try {
+    ck = read_checkpoint(c.state_file);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(c.source + ": key 'scene.state_file': " + e.what());
+  }
   const Hdf5Reader in(c.state_file);
   if (!in.has(c.state_group + "/x"))
     throw ConfigError(c.source + ": key 'scene.state_group' is '" + c.state_group + "', which " + c.state_file +
                       " does not hold (a run's checkpoint has '/engine'; a sweep's also '/sweep_progress/flowing')");
   EngineState st = c.state_group == "/engine" ? ck.state : read_engine_state(in, c.state_group);
-  Scene s;
-  s.box = ck.box;
-  s.has_floor = ck.has_floor;
-  s.floor_z = ck.floor_z;
-  s.has_ceiling = ck.has_ceiling;
-  s.ceiling_z = ck.ceiling_z;
+  Scene s = geometry_of(ck);
   s.particles = st.particles;
   for (int i = 0; i < s.particles.n; ++i)
     if (s.particles.flag(i) == Frozen) {

@@ -154,14 +154,8 @@ Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream
   if (resume) {
     ck = read_checkpoint(c.checkpoint);
     check_resumable(c, ck);
-    Scene geometry;
-    geometry.box = ck.box;
-    geometry.has_floor = ck.has_floor;
-    geometry.floor_z = ck.floor_z;
-    geometry.has_ceiling = ck.has_ceiling;
-    geometry.ceiling_z = ck.ceiling_z;
     setup.box = ck.box;
-    setup.walls = geometry.walls(setup.params);
+    setup.walls = geometry_of(ck).walls(setup.params);
     Pipeline pipe = make_pipeline(c, setup, ck.state, log);
     pipe.analysis->load(Hdf5Reader(c.checkpoint));
     log << "resumed from " << c.checkpoint << " at step " << ck.state.step << "\n";
@@ -170,11 +164,7 @@ Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream
   const Scene scene = make_scene(c, log);
   setup.box = scene.box;
   setup.walls = scene.walls(setup.params);
-  ck.box = scene.box;
-  ck.has_floor = scene.has_floor;
-  ck.floor_z = scene.floor_z;
-  ck.has_ceiling = scene.has_ceiling;
-  ck.ceiling_z = scene.ceiling_z;
+  keep_geometry(ck, scene);
   ck.config = c.text;
   return make_pipeline(c, setup, scene, log);
 }

@@ -2,7 +2,7 @@
 """Runs of one protocol at different system sizes side by side (the paper's point that "the
 observed features are not a system size artifact", its Fig. 2 with N = 8000 and 160000).
 
-Per run: the flowing spheres N and the plane's area Lx Ly; after --after tau, the kinetic energy
+Per run: the flowing spheres N and the plane's area Lx Ly; between --after and --until tau, the kinetic energy
 per flowing sphere (mean, and its fluctuation: the rms of KE(t) / mean with a cubic trend
 removed), the mean coordination number z (with base contacts), the period T and amplitude A_z of
 the oscillation of z(t) (repose_period.py: spectral peak, and sqrt(2) x the rms in the band
@@ -10,7 +10,7 @@ the oscillation of z(t) (repose_period.py: spectral peak, and sqrt(2) x the rms 
 repose_sweep.py). A mode that spans the plane keeps A_z as the area grows; independent patches
 shrink it as 1 / sqrt(area). The figure overlays KE/N(t), z(t) and C_z(t) / C_z(0).
 
-Usage: repose_compare.py RUN.h5 [RUN.h5 ...] [--after T] [--out DIR] [--stem NAME]
+Usage: repose_compare.py RUN.h5 [RUN.h5 ...] [--after T] [--until T] [--out DIR] [--stem NAME]
 Writes DIR/NAME.txt (the table) and DIR/NAME.png, .pdf."""
 import argparse
 import os
@@ -24,7 +24,7 @@ from repose_period import band_amplitude, detrended, spectral_period  # noqa: E4
 from repose_sweep import tau_of  # noqa: E402
 
 
-def summary(path, after):
+def summary(path, after, until=np.inf):
     with h5py.File(path, "r") as f:
         for need in ("thermo/time", "particles/final/frozen", "particles/all/box/edges", "analysis/vacf/z"):
             if need not in f:
@@ -34,9 +34,9 @@ def summary(path, after):
         edges = f["particles/all/box/edges"][()]
         lag, cz = f["analysis/vacf/lag_time"][()], f["analysis/vacf/z"][()]
     curves = (t, ke, z, lag, cz)
-    keep = t > after
+    keep = (t > after) & (t <= until)
     if keep.sum() < 64:
-        sys.exit(f"repose_compare: {path}: fewer than 64 thermo rows after t = {after}")
+        sys.exit(f"repose_compare: {path}: fewer than 64 thermo rows in {after} < t <= {until}")
     t, ke, z = t[keep], ke[keep], z[keep]
     period = spectral_period(t, z)
     return dict(path=path, n=n, area=edges[0] * edges[1], ke=ke.mean(), ke_rms=np.std(detrended(t, ke)) / ke.mean(),
@@ -79,10 +79,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--after", type=float, default=1.0, help="skip the start-up before this time [tau]")
+    ap.add_argument("--until", type=float, default=np.inf, help="and stop here [tau]")
     ap.add_argument("--out", default=".")
     ap.add_argument("--stem", default="compare")
     a = ap.parse_args()
-    rows = [summary(p, a.after) for p in a.runs]
+    rows = [summary(p, a.after, a.until) for p in a.runs]
     os.makedirs(a.out, exist_ok=True)
     text = table(rows)
     with open(os.path.join(a.out, f"{a.stem}.txt"), "w") as f:

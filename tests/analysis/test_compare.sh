@@ -3,7 +3,8 @@
 # frozen flags, the area from the box, KE/N's mean and relative fluctuation (a sinusoid of
 # amplitude 0.02 on 0.2 after a start-up transient that --after skips), z's period (0.75 tau) and
 # band amplitude (0.5 and 0.1), tau_c of an exponential C_z(t) (0.3 and 0.9 tau); the table file
-# and the figure are written; a file without the analysis stage is refused.
+# and the figure are written; --until ends the window (z's amplitude of the first 10 tau where it
+# changes after); a file without the analysis stage is refused.
 #   test_compare.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
@@ -18,14 +19,14 @@ for name, n, lx, ly, amp, tau in (("small", 2000, 10.0, 5.0, 0.5, 0.3), ("large"
     with h5py.File(f"{tmp}/{name}.h5", "w") as f:
         f["thermo/time"] = t
         f["thermo/ke_trans"] = np.where(t < 1.0, 1.0, 0.2 + 0.02 * np.sin(2 * np.pi * t / 0.75))
-        f["thermo/z_all"] = 3.0 + amp * np.sin(2 * np.pi * t / 0.75 + 1.0)
+        f["thermo/z_all"] = 3.0 + np.where(t < 12.0, amp, 3 * amp) * np.sin(2 * np.pi * t / 0.75 + 1.0)
         f["particles/final/frozen"] = np.concatenate([np.zeros(n, np.int8), np.ones(n // 40, np.int8)])
         f["particles/all/box/edges"] = np.array([lx, ly, 0.0])
         f["analysis/vacf/lag_time"], f["analysis/vacf/z"] = lag, 0.04 * np.exp(-lag / tau)
 with h5py.File(f"{tmp}/bare.h5", "w") as f:
     f["thermo/time"] = t
 PY
-out=$(/usr/bin/python3 "$scripts/repose_compare.py" "$tmp/small.h5" "$tmp/large.h5" --after 2 --out "$tmp/fig" --stem cmp)
+out=$(/usr/bin/python3 "$scripts/repose_compare.py" "$tmp/small.h5" "$tmp/large.h5" --after 2 --until 11.0 --out "$tmp/fig" --stem cmp)
 echo "$out"
 /usr/bin/python3 - "$out" <<'PY'
 import sys
