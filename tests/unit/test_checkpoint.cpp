@@ -8,7 +8,11 @@
 #include <fstream>
 #include <map>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "Backends.hpp"
+#include "core/AtomicFile.hpp"
 #include "core/Checkpoint.hpp"
 #include "core/ChuteScene.hpp"
 #include "core/Engine.hpp"
@@ -114,6 +118,26 @@ TEST(CheckpointFile, CorruptOrTruncatedIsRefused) {
   // Not a checkpoint at all.
   std::ofstream(path, std::ios::binary) << "hello";
   expect_refused(path);
+  std::remove(path.c_str());
+}
+
+// A writer killed mid-write (SIGKILL) leaves PATH.tmp.PID behind: the next write of PATH removes
+// it, and keeps a temporary whose writer still runs.
+TEST(AtomicFile, StaleTemporariesOfKilledWritersAreRemoved) {
+  const std::string path = ::testing::TempDir() + "repose_atomic.txt";
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);  // a process id that no longer runs
+  const std::string stale = path + ".tmp." + std::to_string(child), live = path + ".tmp.1";
+  std::ofstream(stale) << "half";
+  std::ofstream(live) << "busy";
+  write_atomically(path, [](const std::string& tmp) { std::ofstream(tmp) << "whole"; });
+  EXPECT_FALSE(std::ifstream(stale).good());
+  EXPECT_TRUE(std::ifstream(live).good());
+  std::string text;
+  std::ifstream(path) >> text;
+  EXPECT_EQ(text, "whole");
+  std::remove(live.c_str());
   std::remove(path.c_str());
 }
 
