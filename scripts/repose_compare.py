@@ -10,7 +10,12 @@ the oscillation of z(t) (repose_period.py: spectral peak, and sqrt(2) x the rms 
 repose_sweep.py). A mode that spans the plane keeps A_z as the area grows; independent patches
 shrink it as 1 / sqrt(area). The figure overlays KE/N(t), z(t) and C_z(t) / C_z(0).
 
-Usage: repose_compare.py RUN.h5 [RUN.h5 ...] [--after T] [--until T] [--out DIR] [--stem NAME]
+--tile LX LY: also the coordination number of each LX x LY tile of the plane in the final frame
+(/particles/final; pairs closer than the sum of their radii, base contacts counted, as z_all),
+as mean, standard deviation, smallest and largest over the tiles: tiles ringing in phase agree,
+tiles at random phases spread by about the oscillation's amplitude.
+
+Usage: repose_compare.py RUN.h5 [RUN.h5 ...] [--after T] [--until T] [--tile LX LY] [--out DIR] [--stem NAME]
 Writes DIR/NAME.txt (the table) and DIR/NAME.png, .pdf."""
 import argparse
 import os
@@ -44,11 +49,38 @@ def summary(path, after, until=np.inf):
                 curves=curves)
 
 
+def tile_coordination(path, tile):
+    """z_all of each tile x tile[1] area of the plane in the final frame (flowing spheres'
+    contacts, base included), as an array over the tiles."""
+    from scipy.spatial import cKDTree
+    with h5py.File(path, "r") as f:
+        fin = f["particles/final"]
+        x, r, frozen = fin["position"][()], fin["radius"][()], fin["frozen"][()]
+        edges = f["particles/all/box/edges"][()]
+    p = np.c_[np.mod(x[:, 0], edges[0]), np.mod(x[:, 1], edges[1]), x[:, 2] - x[:, 2].min()]
+    tree = cKDTree(p, boxsize=[edges[0], edges[1], 2.0 * np.ptp(p[:, 2]) + 4.0 * r.max() + 1.0])
+    pairs = tree.query_pairs(2.0 * r.max(), output_type="ndarray")
+    d = p[pairs[:, 0]] - p[pairs[:, 1]]
+    for k in (0, 1):
+        d[:, k] -= edges[k] * np.round(d[:, k] / edges[k])
+    touching = pairs[np.einsum("ij,ij->i", d, d) < (r[pairs[:, 0]] + r[pairs[:, 1]]) ** 2]
+    contacts = np.bincount(touching.ravel(), minlength=len(x))
+    flowing = frozen == 0
+    nx, ny = int(round(edges[0] / tile[0])), int(round(edges[1] / tile[1]))
+    cell = np.minimum((p[:, 0] // tile[0]).astype(int), nx - 1) * ny + np.minimum((p[:, 1] // tile[1]).astype(int), ny - 1)
+    return np.bincount(cell[flowing], contacts[flowing], nx * ny) / np.bincount(cell[flowing], minlength=nx * ny)
+
+
 def table(rows):
     lines = ["# run  N  area [d^2]  KE/N [m g d]  rms(KE)/KE  z  T [tau]  A_z  tau_c [tau]"]
     for r in rows:
         lines.append(f"{r['path']}  {r['n']}  {r['area']:.1f}  {r['ke']:.4g}  {r['ke_rms']:.4f}  {r['z']:.3f}  "
                      f"{r['period']:.4f}  {r['amplitude']:.4f}  {r['tau_c']:.3f}")
+    if "tiles" in rows[0]:
+        lines.append("# final frame, z of each tile: run  tiles  mean  std  min  max")
+        for r in rows:
+            z = r["tiles"]
+            lines.append(f"{r['path']}  {len(z)}  {z.mean():.3f}  {z.std():.3f}  {z.min():.3f}  {z.max():.3f}")
     return "\n".join(lines) + "\n"
 
 
@@ -80,10 +112,14 @@ def main():
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--after", type=float, default=1.0, help="skip the start-up before this time [tau]")
     ap.add_argument("--until", type=float, default=np.inf, help="and stop here [tau]")
+    ap.add_argument("--tile", type=float, nargs=2, metavar=("LX", "LY"))
     ap.add_argument("--out", default=".")
     ap.add_argument("--stem", default="compare")
     a = ap.parse_args()
     rows = [summary(p, a.after, a.until) for p in a.runs]
+    if a.tile:
+        for r in rows:
+            r["tiles"] = tile_coordination(r["path"], a.tile)
     os.makedirs(a.out, exist_ok=True)
     text = table(rows)
     with open(os.path.join(a.out, f"{a.stem}.txt"), "w") as f:
