@@ -74,6 +74,24 @@ for name, ranks in (("two", 2), ("a", 1), ("b", 3)):
             assert np.allclose(x, y, rtol=1e-9, atol=1e-12 * max(1.0, float(np.abs(x).max(initial=0.0)))), (name, n, np.abs(x - y).max())
     print(f"{name}: {len(names)} /analysis datasets agree with the one-process run")
 PY
+# A new run from this run's state, replicated 2 x 1 (scene.kind = "state"): on 2 ranks the same
+# final particles, bit for bit, as on one process.
+state=(--set 'scene.kind="state"' --set "scene.state_file=\"$tmp/one.h5.checkpoint\"" --set scene.replicate_x=2
+       --set run.steps=500 --set analysis.enabled=false)
+"$repose" run "$tmp/run.toml" "${state[@]}" --set output.file=\"$tmp/s1.h5\" > "$tmp/s1.log" 2>&1 || { cat "$tmp/s1.log"; exit 1; }
+"${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" "${state[@]}" --set output.file=\"$tmp/s2.h5\" > "$tmp/s2.log" 2>&1 || { cat "$tmp/s2.log"; exit 1; }
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, h5py, numpy as np
+tmp = sys.argv[1]
+def final(name):
+    with h5py.File(f"{tmp}/{name}.h5", "r") as f:
+        g = f["particles/final"]
+        order = np.argsort(g["id"][...])
+        return np.concatenate([g[k][...][order] for k in ("position", "velocity", "angular_velocity")])
+a, b = final("s1"), final("s2")
+assert a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64)), "state scene: 2 ranks differ from one process"
+print(f"state scene replicated 2 x 1: {a.shape[0] // 3} particles bitwise equal on 1 and 2 ranks")
+PY
 # A wrong grid is refused with the key named, and the job stops with the configuration exit code.
 set +e
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set parallel.px=3 --set parallel.py=1 > "$tmp/bad.log" 2>&1
