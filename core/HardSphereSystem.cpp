@@ -217,11 +217,18 @@ void HardSphereSystem::predict_cell_exit(int i, Event& best) const {
   for (int d = 0; d < 3; ++d) {
     const int cd = info_[i].coord[d];
     const double x = component(s.x, d), v = component(s.v, d), a = component(setup_.gravity, d);
+    const bool up_open = periodic_[d] || cd < nc_[d] - 1, down_open = periodic_[d] || cd > 0;
+    const double up = cell_lo_[d] + (cd + 1) * cell_len_[d] - x, down = x - cell_lo_[d] - cd * cell_len_[d];
     auto consider = [&](double t, int dir) {
       if (t < best.time) { best = Event{}; best.time = t; best.kind = EventKind::Cell; best.axis = d; best.dir = dir; }
     };
-    if (periodic_[d] || cd < nc_[d] - 1) consider(first_falling_zero_drift(cell_lo_[d] + (cd + 1) * cell_len_[d] - x, v, a), 1);
-    if (periodic_[d] || cd > 0) consider(first_falling_zero_drift(x - cell_lo_[d] - cd * cell_len_[d], -v, -a), -1);
+    if (a == 0) {  // no drift along d (a gas; the axis normal to a tilt): only the face ahead, one division
+      if (v > 0 && up_open) consider(std::max(0.0, up / v), 1);
+      else if (v < 0 && down_open) consider(std::max(0.0, down / -v), -1);
+      continue;
+    }
+    if (up_open) consider(first_falling_zero_drift(up, v, a), 1);
+    if (down_open) consider(first_falling_zero_drift(down, -v, -a), -1);
   }
 }
 
@@ -273,34 +280,39 @@ bool HardSphereSystem::axis_neighbor(const int* c, int d, int step, int* k, doub
 }
 
 // One pass over the cells' flowing spheres, then over their obstacles (rare: the base's layer).
-// The partner's collision count is read once, for the winner.
+// The best time is kept in a register and the event written once; the partner's collision count
+// is read once, for the winner.
 void HardSphereSystem::predict_in_cells(int i, const CellRef* cells, int count, Event& best) const {
-  const Sphere& s = s_[i];
+  const Sphere* sphere = s_.data();
+  const int* next = next_.data();
+  const Sphere& s = sphere[i];
   const Vec3 half_g = 0.5 * setup_.gravity;
-  int winner = -1;  // the flowing partner of the best event found here
+  const double now = now_;
+  double best_time = best.time;
+  int winner = -1, obstacle = -1;  // the partner of the best event found here
   bool obstacles = false;
   // Flowing neighbours fall alike: the relative flight is a straight line.
   for (int n = 0; n < count; ++n) {
     const Vec3 origin = s.x - cells[n].shift;
     const CellHead head = head_[cells[n].cell];
     obstacles |= head.obstacle >= 0;
-    for (int j = head.sphere; j >= 0; j = next_[j]) {
+    for (int j = head.sphere; j >= 0; j = next[j]) {
       if (j == i) continue;
-      const Sphere& o = s_[j];
-      const double dt = now_ - o.t, sigma = s.radius + o.radius;
+      const Sphere& o = sphere[j];
+      const double dt = now - o.t, sigma = s.radius + o.radius;
       const Vec3 r = o.x + dt * (o.v + dt * half_g) - origin;
       const Vec3 v = o.v + (2 * dt) * half_g - s.v;
       const double b = dot(r, v);
       if (b >= 0) continue;
       const double t = first_falling_zero_quadratic(norm2(r) - sigma * sigma, 2 * b, norm2(v));
-      if (t < best.time) { best = Event{}; best.time = t; best.kind = EventKind::Sphere; best.partner = winner = j; }
+      if (t < best_time) { best_time = t; winner = j; }
     }
   }
   // A falling sphere against a fixed one: |d0 + d1 t + d2 t^2|^2 - sigma^2, a quartic.
   for (int n = 0; obstacles && n < count; ++n) {
     const Vec3 origin = s.x - cells[n].shift;
-    for (int j = head_[cells[n].cell].obstacle; j >= 0; j = next_[j]) {
-      const Sphere& o = s_[j];
+    for (int j = head_[cells[n].cell].obstacle; j >= 0; j = next[j]) {
+      const Sphere& o = sphere[j];
       const double sigma = s.radius + o.radius;
       const Vec3 d0 = origin - o.x, d1 = s.v, d2 = half_g;
       Polynomial f;
@@ -310,11 +322,16 @@ void HardSphereSystem::predict_in_cells(int i, const CellRef* cells, int count, 
       f.c[2] = norm2(d1) + 2 * dot(d0, d2);
       f.c[3] = 2 * dot(d1, d2);
       f.c[4] = norm2(d2);
-      const double t = first_falling_zero(f, 0, best.time);
-      if (t < best.time) { best = Event{}; best.time = t; best.kind = EventKind::Obstacle; best.partner = j; winner = -1; }
+      const double t = first_falling_zero(f, 0, best_time);
+      if (t < best_time) { best_time = t; obstacle = j; }
     }
   }
-  if (winner >= 0) best.partner_collisions = info_[winner].collisions;
+  if (winner < 0 && obstacle < 0) return;
+  best = Event{};
+  best.time = best_time;
+  best.kind = obstacle >= 0 ? EventKind::Obstacle : EventKind::Sphere;
+  best.partner = obstacle >= 0 ? obstacle : winner;
+  if (obstacle < 0) best.partner_collisions = info_[winner].collisions;
 }
 
 void HardSphereSystem::run_until(double t_end) {
