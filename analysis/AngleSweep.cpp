@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <iomanip>
 #include <sstream>
@@ -43,60 +44,96 @@ struct Stage {
 // when the stage ends: a stage file that exists is complete).
 std::string stage_file(const RunConfig& c, int k) { return c.output + ".stage_" + std::to_string(k) + ".h5"; }
 std::string stage_group(int k) { return "/sweep/stage_" + std::to_string(k); }
+// Window w's cumulative analysis of stage k until the stage's file takes it (written atomically
+// after the window, so that a sweep killed mid-stage resumes at its last window).
+std::string window_file(const RunConfig& c, int k, int w) {
+  return c.output + ".stage_" + std::to_string(k) + ".w_" + std::to_string(w) + ".h5";
+}
+std::string window_group(int k, int w) { return stage_group(k) + "/windows/w_" + std::to_string(w); }
+const char* const thermo_fields[] = {"step", "time", "ke_trans", "ke_rot", "z_all"};
+constexpr int thermo_width = 5;
+
+// Where a stage stands after its last completed window: what a resumed sweep continues it from
+// (with the engine's and the observers' states of that moment, kept beside it in the checkpoint).
+struct StagePartial {
+  int windows = 0;               // windows done (0: the stage has not begun)
+  std::vector<double> means;     // their mean KE/N
+  std::vector<double> thermo;    // the stage's thermo rows so far, thermo_width values each
+  double ke_last = 0;
+};
 
 // Runs stages on a pipeline, stage k into stage_group(k) of stage_file(k).
 class StageRunner {
  public:
+  // Called after every window that does not end its stage, to checkpoint the stage there.
+  using WindowDone = std::function<void(const StagePartial&, const Engine&, const AnalysisStage&)>;
+
   StageRunner(const RunConfig& c, std::ostream& log) : c_(c), s_(c.sweep), log_(log) {}
 
   // raising: theta goes up from a pile at rest (stops when the flow starts, or stays at rest).
-  Stage run(Pipeline& pipe, double theta, bool raising, int k) {
+  // resumed.windows > 0: the stage goes on after that window, the engine at that moment's state
+  // and the observers' states read from the checkpoint.
+  Stage run(Pipeline& pipe, double theta, bool raising, int k, const StagePartial& resumed, const WindowDone& done) {
+    Engine& engine = *pipe.engine;
+    engine.set_gravity(Gravity{c_.setup.gravity.g, theta});
+    auto analysis = pipe.new_analysis(engine);
+    StagePartial part = resumed;
+    if (part.windows > 0) analysis->load(Hdf5Reader(c_.checkpoint));
     Stage st;
-    write_atomically(stage_file(c_, k), [&](const std::string& tmp) {
-      Hdf5File out(tmp);
-      st = run_into(out, pipe, theta, raising, stage_group(k));
-      out.close();
-    });
+    st.theta = theta;
+    st.ke_last = part.ke_last;
+    int w = part.windows;
+    for (; w < s_.max_windows; ++w) {
+      window(engine, *analysis, part, st);
+      part.means.push_back(st.ke_mean);
+      write_atomically(window_file(c_, k, w), [&](const std::string& tmp) {
+        Hdf5File out(tmp);
+        out.set_prefix(window_group(k, w));
+        analysis->write(out);
+        out.close();
+      });
+      log_ << "  theta " << std::fixed << std::setprecision(3) << theta << "  window " << w << std::scientific
+           << std::setprecision(3) << "  KE/N mean " << st.ke_mean << "  last " << st.ke_last << "\n" << std::flush;
+      st.outcome = outcome(part.means, w, raising, st.ke_last);
+      if (st.outcome != Outcome::WindowLimit) break;
+      part.windows = w + 1;
+      part.ke_last = st.ke_last;
+      if (w + 1 < s_.max_windows) done(part, engine, *analysis);
+    }
+    write_stage(k, std::min(w + 1, s_.max_windows), part, *analysis, st);
+    log_ << "stage " << stage_group(k) << ": theta " << std::fixed << std::setprecision(3) << theta << " " << name(st.outcome) << "\n";
     return st;
   }
 
  private:
-  Stage run_into(Hdf5File& out, Pipeline& pipe, double theta, bool raising, const std::string& group) {
-    out_ = &out;
-    Engine& engine = *pipe.engine;
-    engine.set_gravity(Gravity{c_.setup.gravity.g, theta});
-    auto analysis = pipe.new_analysis(engine);
-    std::vector<double> means;
-    Stage st;
-    st.theta = theta;
-    for (int w = 0; w < s_.max_windows; ++w) {
-      window(engine, *analysis, group, st);
-      means.push_back(st.ke_mean);
-      out.set_prefix(group + "/windows/w_" + std::to_string(w));
-      analysis->write(out);
-      out.set_prefix("");
-      log_ << "  theta " << std::fixed << std::setprecision(3) << theta << "  window " << w << std::scientific
-           << std::setprecision(3) << "  KE/N mean " << st.ke_mean << "  last " << st.ke_last << "\n" << std::flush;
-      const bool enough = w + 1 >= s_.min_windows;
-      if (!raising && st.ke_last < s_.ke_stop) { st.outcome = Outcome::Stopped; break; }
-      if (raising && st.ke_last > s_.ke_start) { st.outcome = Outcome::Started; break; }
-      if (raising && enough && st.ke_last < s_.ke_stop) { st.outcome = Outcome::Stopped; break; }
-      if (!raising && enough && kinetic_energy_steady(means, s_.min_windows, s_.steady_tolerance)) {
-        st.outcome = Outcome::Steady;
-        break;
-      }
-    }
-    out.set_prefix(group);
-    analysis->write(out);
-    out.attribute("/", "theta", theta);
-    out.attribute("/", "outcome", std::string(name(st.outcome)));
-    out.set_prefix("");
-    log_ << "stage " << group << ": theta " << std::fixed << std::setprecision(3) << theta << " " << name(st.outcome) << "\n";
-    return st;
+  // The stage's outcome after window w (WindowLimit: it goes on, unless that was the last).
+  Outcome outcome(const std::vector<double>& means, int w, bool raising, double ke_last) const {
+    const bool enough = w + 1 >= s_.min_windows;
+    if (!raising && ke_last < s_.ke_stop) return Outcome::Stopped;
+    if (raising && ke_last > s_.ke_start) return Outcome::Started;
+    if (raising && enough && ke_last < s_.ke_stop) return Outcome::Stopped;
+    if (!raising && enough && kinetic_energy_steady(means, s_.min_windows, s_.steady_tolerance)) return Outcome::Steady;
+    return Outcome::WindowLimit;
   }
 
+  // The stage's file, atomically: its thermo rows, its windows' files, its cumulative analysis.
+  void write_stage(int k, int windows, const StagePartial& part, AnalysisStage& analysis, const Stage& st) const {
+    const std::string group = stage_group(k);
+    write_atomically(stage_file(c_, k), [&](const std::string& tmp) {
+      Hdf5File out(tmp);
+      for (std::size_t r = 0; r < part.thermo.size(); r += thermo_width)
+        for (int f = 0; f < thermo_width; ++f) out.append(group + "/thermo/" + thermo_fields[f], part.thermo[r + f]);
+      for (int w = 0; w < windows; ++w) out.copy_from(window_file(c_, k, w), window_group(k, w));
+      out.set_prefix(group);
+      analysis.write(out);
+      out.attribute("/", "theta", st.theta);
+      out.attribute("/", "outcome", std::string(name(st.outcome)));
+      out.set_prefix("");
+      out.close();
+    });
+  }
 
-  void window(Engine& engine, AnalysisStage& analysis, const std::string& group, Stage& st) {
+  void window(Engine& engine, AnalysisStage& analysis, StagePartial& part, Stage& st) {
     const long end = engine.step() + s_.window;
     double sum = 0;
     int rows = 0;
@@ -111,9 +148,7 @@ class StageRunner {
       if (target != next_line) continue;
       const Thermo t = engine.thermo();
       const double n = std::max(1, t.n_flowing), ke = t.ke_trans / n;
-      const double row[] = {double(t.step), t.time, ke, t.ke_rot / n, t.z_all};
-      const char* fields[] = {"step", "time", "ke_trans", "ke_rot", "z_all"};
-      for (int k = 0; k < 5; ++k) out_->append(group + "/thermo/" + fields[k], row[k]);
+      part.thermo.insert(part.thermo.end(), {double(t.step), t.time, ke, t.ke_rot / n, t.z_all});
       sum += ke;
       ++rows;
       st.ke_last = ke;
@@ -124,7 +159,6 @@ class StageRunner {
   const RunConfig& c_;
   const SweepSpec& s_;
   std::ostream& log_;
-  Hdf5File* out_ = nullptr;  // the stage's file while it runs
 };
 
 // The angles of the lowering part: step, then fine_step below fine_below, down to theta_end
@@ -145,10 +179,14 @@ struct Progress {
   double at_rest = 0;       // raising: the last angle at which the pile stayed at rest
   SweepResult result;
   std::vector<Stage> stages;
-  EngineState current, flowing, rest;  // the continuing pipeline's state; the bracket's flowing top and stopped bottom
+  // The continuing pipeline's state (mid-stage: the running stage's, at its last window); the
+  // bracket's flowing top and stopped bottom.
+  EngineState current, flowing, rest;
+  StagePartial stage;  // the stage under way (windows = 0 between stages)
 };
 
-void save(const RunConfig& c, const Scene& scene, const Progress& p) {
+// analysis: the running stage's observers, saved with a mid-stage checkpoint.
+void save(const RunConfig& c, const Scene& scene, const Progress& p, const AnalysisStage* analysis = nullptr) {
   Checkpoint ck;
   ck.state = p.current;
   keep_geometry(ck, scene);
@@ -162,6 +200,12 @@ void save(const RunConfig& c, const Scene& scene, const Progress& p) {
     out.write("/sweep_progress/stages", stages, {hsize_t(p.stages.size()), 4});
     if (p.flowing.particles.n > 0) write_engine_state(out, "/sweep_progress/flowing", p.flowing);
     if (p.rest.particles.n > 0) write_engine_state(out, "/sweep_progress/rest", p.rest);
+    if (p.stage.windows == 0) return;
+    const StagePartial& st = p.stage;
+    out.write("/sweep_progress/stage/numbers", std::vector<double>{double(st.windows), st.ke_last}, {2});
+    out.write("/sweep_progress/stage/means", st.means, {st.means.size()});
+    out.write("/sweep_progress/stage/thermo", st.thermo, {st.thermo.size() / thermo_width, hsize_t(thermo_width)});
+    analysis->save(out);
   });
 }
 
@@ -181,16 +225,31 @@ Progress load(const RunConfig& c) {
   p.current = ck.state;
   if (in.has("/sweep_progress/flowing/gid")) p.flowing = read_engine_state(in, "/sweep_progress/flowing");
   if (in.has("/sweep_progress/rest/gid")) p.rest = read_engine_state(in, "/sweep_progress/rest");
+  if (in.has("/sweep_progress/stage/numbers")) {
+    const auto sn = in.doubles("/sweep_progress/stage/numbers");
+    if (sn.size() != 2) throw std::runtime_error(c.checkpoint + ": /sweep_progress/stage has the wrong shape");
+    p.stage.windows = int(sn[0]);
+    p.stage.ke_last = sn[1];
+    p.stage.means = in.doubles("/sweep_progress/stage/means");
+    p.stage.thermo = in.doubles("/sweep_progress/stage/thermo");
+  }
   return p;
 }
 
 // Runs the protocol's next stage and moves p on; `pipe` is the continuing pipeline (lowering, or
 // the pile being raised), made anew from a state when a phase starts.
-void next_stage(const RunConfig& c, const EngineSetup& setup, StageRunner& runner, std::unique_ptr<Pipeline>& pipe,
-                Progress& p, std::ostream& log) {
+void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup, StageRunner& runner,
+                std::unique_ptr<Pipeline>& pipe, Progress& p, std::ostream& log) {
   const SweepSpec& s = c.sweep;
   SweepResult& r = p.result;
   const int k = int(p.stages.size());
+  const StagePartial resumed = p.stage;
+  const auto checkpoint = [&](const StagePartial& part, const Engine& engine, const AnalysisStage& analysis) {
+    p.stage = part;
+    p.current = engine.state();
+    save(c, scene, p, &analysis);
+  };
+  p.stage = StagePartial{};
   auto start_raising = [&] {
     p.phase = Progress::Raising;
     p.at_rest = r.theta_r_lo;
@@ -199,7 +258,7 @@ void next_stage(const RunConfig& c, const EngineSetup& setup, StageRunner& runne
     if (p.theta > s.raise_max + 1e-9) p.phase = Progress::Done;
   };
   if (p.phase == Progress::Lowering) {
-    const Stage st = runner.run(*pipe, p.theta, false, k);
+    const Stage st = runner.run(*pipe, p.theta, false, k, resumed, checkpoint);
     p.stages.push_back(st);
     if (st.outcome == Outcome::Stopped) {
       r.theta_r_lo = p.theta;
@@ -218,8 +277,8 @@ void next_stage(const RunConfig& c, const EngineSetup& setup, StageRunner& runne
     }
   } else if (p.phase == Progress::Bisecting) {
     const double mid = 0.5 * (r.theta_r_lo + r.theta_r_hi);
-    Pipeline trial = make_pipeline(c, setup, p.flowing, log);
-    const Stage st = runner.run(trial, mid, false, k);
+    Pipeline trial = make_pipeline(c, setup, resumed.windows > 0 ? p.current : p.flowing, log);
+    const Stage st = runner.run(trial, mid, false, k, resumed, checkpoint);
     p.stages.push_back(st);
     if (st.outcome == Outcome::Stopped) {
       r.theta_r_lo = mid;
@@ -230,7 +289,7 @@ void next_stage(const RunConfig& c, const EngineSetup& setup, StageRunner& runne
     }
     if (++p.bisection == s.bisections) start_raising();
   } else if (p.phase == Progress::Raising) {
-    const Stage st = runner.run(*pipe, p.theta, true, k);
+    const Stage st = runner.run(*pipe, p.theta, true, k, resumed, checkpoint);
     p.stages.push_back(st);
     if (st.outcome == Outcome::Started) {
       r.theta_m_lo = p.at_rest;
@@ -242,7 +301,13 @@ void next_stage(const RunConfig& c, const EngineSetup& setup, StageRunner& runne
       if (p.theta > s.raise_max + 1e-9) p.phase = Progress::Done;
     }
   }
+  p.stage = StagePartial{};
   p.current = pipe ? pipe->engine->state() : EngineState{};
+}
+
+// A completed stage's window files, once the checkpoint no longer needs them.
+void remove_window_files(const RunConfig& c, int k) {
+  for (int w = 0; w < c.sweep.max_windows; ++w) std::remove(window_file(c, k, w).c_str());
 }
 
 // The output from the stage files and the summary, written atomically; the stage files go.
@@ -290,7 +355,7 @@ std::string describe_sweep(const RunConfig& c) {
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
       << s.steady_tolerance << ", stopped below KE/N = " << s.ke_stop << "; theta_r refined by " << s.bisections
       << " bisections; theta_m by raising in steps of " << s.raise_step << " up to " << s.raise_max
-      << " until KE/N > " << s.ke_start << "; a checkpoint after every stage (" << c.checkpoint << ")\n";
+      << " until KE/N > " << s.ke_start << "; a checkpoint after every window (" << c.checkpoint << ")\n";
   return log.str();
 }
 
@@ -329,15 +394,21 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
     for (std::size_t k = 0; k < p.stages.size(); ++k)
       if (!std::ifstream(stage_file(c, int(k))))
         throw std::runtime_error(stage_file(c, int(k)) + ": a completed stage's file is missing; the sweep cannot resume");
+    for (int w = 0; w < p.stage.windows; ++w)
+      if (!std::ifstream(window_file(c, int(p.stages.size()), w)))
+        throw std::runtime_error(window_file(c, int(p.stages.size()), w) + ": a completed window's file is missing; the sweep cannot resume");
     if (p.phase != Progress::Done && p.phase != Progress::Bisecting) pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, p.current, log));
-    log << "resumed from " << c.checkpoint << " after " << p.stages.size() << " stages\n";
+    log << "resumed from " << c.checkpoint << " after " << p.stages.size() << " stages";
+    if (p.stage.windows > 0) log << " and " << p.stage.windows << " windows of the next";
+    log << "\n";
   } else {
     p.theta = p.flowing_theta = s.theta_start;
     pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene, log));
   }
   while (p.phase != Progress::Done) {
-    next_stage(c, setup, runner, pipe, p, log);
+    next_stage(c, scene, setup, runner, pipe, p, log);
     save(c, scene, p);
+    remove_window_files(c, int(p.stages.size()) - 1);
   }
   assemble(c, p);
   const SweepResult& result = p.result;

@@ -27,10 +27,11 @@ bool kinetic_energy_steady(const std::vector<double>& window_means, int span, do
 
 // Runs the whole protocol; writes c.output (atomically, at the end) with a group per stage
 // (/sweep/stage_K: thermo, analysis, its windows' cumulative analysis, outcome). The protocol's
-// parameters are c.sweep ([sweep] in the configuration). Each stage goes to its own file
-// (OUTPUT.stage_K.h5, written atomically when it ends) and after each stage the checkpoint
-// c.checkpoint holds where the protocol stands and the engine states it continues from; resume:
-// a killed sweep goes on from its last completed stage, with the same result bit for bit.
+// parameters are c.sweep ([sweep] in the configuration). Each window's analysis goes to its own
+// file (OUTPUT.stage_K.w_W.h5), each stage to OUTPUT.stage_K.h5 (both written atomically), and
+// after each window the checkpoint c.checkpoint holds where the protocol stands, the engine
+// states it continues from and the running stage's observers; resume: a killed sweep goes on
+// from its last completed window, with the same result bit for bit.
 SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume = false);
 // `repose sweep --check`: the sweep's settings and everything its first stage sets up before its
 // first step (check_run), logged; writes nothing.

@@ -68,18 +68,24 @@ for fig in sweep_kinetic_energy sweep_msd sweep_coordination sweep_vacf sweep_fo
 done
 grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"; cat "$tmp/plots/sweep_tau_c.txt"; exit 1; }
 
-# Killed with SIGKILL during a stage (three times, at random moments after its first checkpoint)
-# and resumed each time, the sweep ends with the uninterrupted sweep's output, bit for bit.
+# Killed with SIGKILL three times, each at a random moment after the running process has
+# finished a window (every window is checkpointed), and resumed each time: the sweep ends with
+# the uninterrupted sweep's output, bit for bit.
+windows_logged() { grep -c "  window " "$tmp/killed.log" || true; }
 "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" > "$tmp/killed.log" 2>&1 &
 pid=$!
 for kill in 1 2 3; do
-  for _ in $(seq 6000); do [[ -e $tmp/killed.h5.checkpoint ]] && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
-  sleep "$((RANDOM % 3)).$((RANDOM % 10))"
+  before=$(windows_logged)
+  for _ in $(seq 6000); do (( $(windows_logged) > before )) && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+  sleep "$((RANDOM % 2)).$((RANDOM % 10))"
   kill -9 $pid 2>/dev/null || true
   wait $pid 2>/dev/null && { echo "the sweep finished before kill $kill; make it longer"; exit 1; }
   "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 &
   pid=$!
 done
 wait $pid || { echo "the last resume failed"; tail -5 "$tmp/killed.log"; exit 1; }
-grep -q "resumed from" "$tmp/killed.log" || { echo "no resume logged"; exit 1; }
+grep "resumed from" "$tmp/killed.log"
+(( $(grep -c "resumed from" "$tmp/killed.log") == 3 )) || { echo "not three resumes logged"; exit 1; }
+grep -q "windows of the next" "$tmp/killed.log" || { echo "no resume within a stage"; exit 1; }
+ls "$tmp" | grep -q "\.w_[0-9]*\.h5$" && { echo "window files left behind"; ls "$tmp"; exit 1; }
 /usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/sweep.h5" "$tmp/killed.h5" "identical to the uninterrupted sweep"
