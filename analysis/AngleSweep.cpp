@@ -19,6 +19,7 @@
 #include "core/Pipeline.hpp"
 #include "core/Simulation.hpp"
 #include "core/NumberText.hpp"
+#include "core/StopSignal.hpp"
 
 namespace repose {
 
@@ -62,6 +63,15 @@ struct StagePartial {
   double ke_last = 0;
 };
 
+// After a signal (StopSignal.hpp): stops the sweep where its last checkpoint leaves it.
+void stop_if_asked(const RunConfig& c, const std::string& where) {
+  const int sig = stop_signal();
+  if (sig == 0) return;
+  throw StopRequested(sig, "stopped by " + signal_name(sig) + " " + where + ": " + c.checkpoint +
+                               " holds the sweep after its last completed window; `repose sweep " + c.source +
+                               " --resume` continues from there, bit for bit");
+}
+
 // Runs stages on a pipeline, stage k into stage_group(k) of stage_file(k).
 class StageRunner {
  public:
@@ -99,6 +109,7 @@ class StageRunner {
       part.windows = w + 1;
       part.ke_last = st.ke_last;
       if (w + 1 < s_.max_windows) done(part, engine, *analysis);
+      if (w + 1 < s_.max_windows) stop_if_asked(c_, "after window " + std::to_string(w) + " of stage " + std::to_string(k));
     }
     write_stage(k, std::min(w + 1, s_.max_windows), part, *analysis, st);
     log_ << "stage " << stage_group(k) << ": theta " << std::fixed << std::setprecision(3) << theta << " " << name(st.outcome) << "\n";
@@ -152,6 +163,7 @@ class StageRunner {
       sum += ke;
       ++rows;
       st.ke_last = ke;
+      if (engine.step() < end) stop_if_asked(c_, "within a window (its steps so far are dropped)");
     }
     st.ke_mean = rows ? sum / rows : st.ke_last;
   }
@@ -409,6 +421,7 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
     next_stage(c, scene, setup, runner, pipe, p, log);
     save(c, scene, p);
     remove_window_files(c, int(p.stages.size()) - 1);
+    if (p.phase != Progress::Done) stop_if_asked(c, "after stage " + std::to_string(p.stages.size() - 1));
   }
   assemble(c, p);
   const SweepResult& result = p.result;

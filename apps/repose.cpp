@@ -9,17 +9,22 @@
 #include "core/NumericalError.hpp"
 #include "core/RunConfig.hpp"
 #include "core/Simulation.hpp"
+#include "core/StopSignal.hpp"
 #include "parallel/MpiWorld.hpp"
 #include "analysis/AngleSweep.hpp"
 
 namespace {
 
-// Runs `work`, turning its errors into messages and exit codes: 2 configuration, 3 numerical, 1 other.
+// Runs `work`, turning its errors into messages and exit codes: 2 configuration, 3 numerical, 1 other;
+// 128 + the signal for a run stopped by one (after its checkpoint).
 template <class F>
 int guarded(F work) {
   try {
     work();
     return 0;
+  } catch (const repose::StopRequested& e) {
+    if (repose::mpi_world().rank == 0) std::cerr << "repose: " << e.what() << "\n";
+    return 128 + e.signal;
   } catch (const repose::ConfigError& e) {
     std::cerr << "repose: configuration error: " << e.what() << "\n";
     return 2;
@@ -43,7 +48,9 @@ class MpiSession {
     if (on_) MPI_Finalize();
   }
   int finish(int code) const {
-    if (on_ && code != 0 && repose::mpi_world().size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+    // Every rank stops on a signal at the same step and ends normally.
+    const bool stopped = repose::stop_signal() != 0 && code == 128 + repose::stop_signal();
+    if (on_ && code != 0 && !stopped && repose::mpi_world().size > 1) MPI_Abort(MPI_COMM_WORLD, code);
     return code;
   }
 
@@ -85,7 +92,7 @@ int main(int argc, char** argv) {
   run->add_option("config", config, "configuration file")->required()->check(CLI::ExistingFile);
   run->add_option("--set", overrides, "override a key, e.g. --set contact.mu=0.3 (repeatable)");
   bool resume = false;
-  run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint (output.checkpoint), bit for bit");
+  run->add_flag("--resume", resume, "continue an interrupted run from its checkpoint (output.checkpoint), bit for bit; SIGTERM, SIGINT or SIGUSR1 stop a run with a checkpoint at its next thermo line");
   bool check = false;
   const std::string check_help = "build and log everything up to the first step (the defaults in force, the scene, the time-step check), then stop; writes nothing";
   run->add_flag("--check", check, check_help)->excludes("--resume");
@@ -93,7 +100,7 @@ int main(int argc, char** argv) {
   auto* sweep = app.add_subcommand("sweep", "the paper's protocol: lower theta stage by stage to the stop angle theta_r, then raise it to theta_m ([sweep] keys, docs/config.md)");
   sweep->add_option("config", config, "configuration file")->required()->check(CLI::ExistingFile);
   sweep->add_option("--set", overrides, "override a key, e.g. --set sweep.step=0.25 (repeatable)");
-  sweep->add_flag("--resume", resume, "continue an interrupted sweep from its last completed stage (output.checkpoint), bit for bit");
+  sweep->add_flag("--resume", resume, "continue an interrupted sweep from its last completed window (output.checkpoint), bit for bit");
   sweep->add_flag("--check", check, check_help)->excludes("--resume");
 
   auto* info = app.add_subcommand("info", "print what this build contains");
@@ -116,6 +123,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand(plot)) return plot_command(output, outdir);
   if (app.got_subcommand(run) || app.got_subcommand(sweep)) {
     MpiSession mpi(argc, argv);
+    repose::install_stop_handlers();
     int code = 0;
     {
       Kokkos::ScopeGuard kokkos(argc, argv);

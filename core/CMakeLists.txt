@@ -18,6 +18,7 @@ add_library(repose_core
   RunConfig.cpp
   SceneEdits.cpp
   Simulation.cpp
+  StopSignal.cpp
   ../analysis/AngleSweep.cpp
   ../analysis/MakeAnalysis.cpp
   ../analysis/PairCorrelator.cpp

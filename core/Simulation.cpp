@@ -22,6 +22,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/LammpsData.hpp"
 #include "core/NumericalError.hpp"
+#include "core/StopSignal.hpp"
 #include "parallel/MpiWorld.hpp"
 
 namespace repose {
@@ -221,6 +222,13 @@ void check_run(const RunConfig& c, std::ostream& log_to) {
   log << "check: " << c.source << ": the configuration is valid; no step taken, nothing written\n";
 }
 
+// A signal seen by any rank stops every rank at the same thermo line.
+int agreed_stop_signal(bool parallel) {
+  int sig = stop_signal();
+  if (parallel) MPI_Allreduce(MPI_IN_PLACE, &sig, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return sig;
+}
+
 // Under MPI every rank steps and reduces, and all ranks write the one output file together
 // (parallel HDF5: each its own particles' rows); rank 0 logs, and writes the checkpoint from the
 // gathered state.
@@ -279,10 +287,16 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
       summary.last = t;
       if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps)
         frames.append(out, engine.owned_particles(), done, done * c.setup.dt);
-      if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps) {
+      const int stop = agreed_stop_signal(parallel);
+      if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps || stop) {
         ck.state = engine.state();
         if (root) write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });
       }
+      if (stop && done != c.steps)
+        throw StopRequested(stop, "stopped by " + signal_name(stop) + " at step " + std::to_string(done) + " of " +
+                                      std::to_string(c.steps) + ": the checkpoint " + c.checkpoint + " is at that step, " +
+                                      c.output + ".partial holds the output so far; `repose run " + c.source +
+                                      " --resume` continues bit for bit");
     }
     summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!analysis.timings().empty())
@@ -300,6 +314,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
   if (parallel) MPI_Barrier(MPI_COMM_WORLD);  // every rank has closed the file
   if (!root) return summary;
   if (std::rename(tmp.c_str(), c.output.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + c.output);
+  std::remove((c.output + ".partial").c_str());  // an interrupted attempt's output, superseded
   write_atomically(xdmf_path(c.output), [&](const std::string& path) {
     std::ofstream x(path);
     x << xdmf_text;

@@ -3,7 +3,8 @@
 # its own particles) whose particle frames and final particles are bitwise those of the same run
 # on one process, and whose in-situ analysis results (every /analysis dataset) agree with it to
 # reduction rounding (relative 1e-9); its checkpoint, written on 2 ranks, continues on
-# one process (and one written on one process continues on 3 ranks) to the same end, bit for bit.
+# one process (and one written on one process continues on 3 ranks) to the same end, bit for bit;
+# stopped by SIGUSR1 through mpirun, it checkpoints on every rank at one step and resumes.
 #   test_mpi_run.sh REPOSE_BINARY MPIEXEC [MPIEXEC_FLAGS...]
 set -euo pipefail
 repose=$1; shift
@@ -91,6 +92,35 @@ def final(name):
 a, b = final("s1"), final("s2")
 assert a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64)), "state scene: 2 ranks differ from one process"
 print(f"state scene replicated 2 x 1: {a.shape[0] // 3} particles bitwise equal on 1 and 2 ranks")
+PY
+# SIGUSR1 to mpirun (forwarded to every rank): all ranks stop at one thermo line with a
+# checkpoint and exit 128 + 10; resumed on 2 ranks, the run ends with the one-process run's final
+# particles, bit for bit.
+long=(--set run.steps=12000)
+"$repose" run "$tmp/run.toml" "${long[@]}" --set output.file=\"$tmp/u1.h5\" > "$tmp/u1.log" 2>&1 || { cat "$tmp/u1.log"; exit 1; }
+"${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" "${long[@]}" --set output.file=\"$tmp/u2.h5\" > "$tmp/u2.log" 2>&1 &
+pid=$!
+for _ in $(seq 6000); do grep -q "KE/N" "$tmp/u2.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+kill -USR1 $pid
+set +e
+wait $pid
+code=$?
+set -e
+[[ $code -eq 138 ]] || { echo "SIGUSR1: exit $code, not 138"; cat "$tmp/u2.log"; exit 1; }
+(( $(grep -c "stopped by SIGUSR1 at step" "$tmp/u2.log") == 1 )) || { echo "not one stop message"; cat "$tmp/u2.log"; exit 1; }
+"${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" "${long[@]}" --resume --set output.file=\"$tmp/u2.h5\" >> "$tmp/u2.log" 2>&1 || { cat "$tmp/u2.log"; exit 1; }
+[[ ! -e $tmp/u2.h5.partial ]] || { echo "the stopped attempt's partial output was left behind"; exit 1; }
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, h5py, numpy as np
+tmp = sys.argv[1]
+def final(name):
+    with h5py.File(f"{tmp}/{name}.h5", "r") as f:
+        g = f["particles/final"]
+        order = np.argsort(g["id"][...])
+        return np.concatenate([g[k][...][order] for k in ("position", "velocity", "angular_velocity")])
+a, b = final("u1"), final("u2")
+assert np.array_equal(a.view(np.uint64), b.view(np.uint64)), "stopped by SIGUSR1 and resumed: differs from one process"
+print(f"stopped by SIGUSR1 on 2 ranks and resumed: {a.shape[0] // 3} particles bitwise equal to one process")
 PY
 # A wrong grid is refused with the key named, and the job stops with the configuration exit code.
 set +e

@@ -2,7 +2,7 @@
 # Restarts through the `repose` program: a chute run killed with SIGKILL at random moments (three
 # times) and resumed each time from its checkpoint ends with the same output as a run that was
 # never stopped — particles, /thermo and every correlator bit for bit (profiles, summed with
-# atomics, to 1e-12). A corrupt checkpoint and a changed physics key are refused with messages.
+# atomics, to 1e-12); so does one stopped by SIGTERM. A corrupt checkpoint and a changed physics key are refused with messages.
 #   test_restart.sh REPOSE_BINARY
 set -euo pipefail
 repose=$1
@@ -47,6 +47,26 @@ wait $pid || { echo "the last resume failed"; tail -5 "$tmp/run.log"; exit 1; }
 [[ $(grep -c "resumed from" "$tmp/run.log") -ge 1 ]] || { echo "no resume logged"; exit 1; }
 
 /usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/straight.h5" "$tmp/run.h5"
+
+# SIGTERM (with no periodic checkpoints): the run stops at its next thermo line with a checkpoint
+# there, exit 128 + 15, a message that names the step and the resume command, its output so far as
+# OUTPUT.partial and no OUTPUT; resumed, it ends with the uninterrupted run's output, bit for bit.
+sig=(--set run.checkpoint_every=0 --set output.file=\"$tmp/sig.h5\")
+"$repose" run "$tmp/run.toml" "${sig[@]}" > "$tmp/sig.log" 2>&1 &
+pid=$!
+for _ in $(seq 6000); do grep -q "KE/N" "$tmp/sig.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+kill -TERM $pid
+set +e
+wait $pid
+rc=$?
+set -e
+[[ $rc -eq 143 ]] || { echo "SIGTERM: exit $rc, not 143"; cat "$tmp/sig.log"; exit 1; }
+grep "stopped by SIGTERM at step" "$tmp/sig.log"
+grep -q -- "--resume\` continues bit for bit" "$tmp/sig.log" || { echo "no resume command in the message"; exit 1; }
+[[ -e $tmp/sig.h5.checkpoint && -e $tmp/sig.h5.partial && ! -e $tmp/sig.h5 ]] || { echo "SIGTERM: wrong files"; ls "$tmp"; exit 1; }
+"$repose" run "$tmp/run.toml" "${sig[@]}" --resume >> "$tmp/sig.log" 2>&1 || { tail -5 "$tmp/sig.log"; exit 1; }
+[[ ! -e $tmp/sig.h5.partial ]] || { echo "the stopped attempt's partial output was left behind"; exit 1; }
+/usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/straight.h5" "$tmp/sig.h5"
 
 # A changed physics key is refused; so is a corrupt checkpoint (one flipped byte).
 set +e

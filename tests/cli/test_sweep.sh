@@ -68,8 +68,8 @@ for fig in sweep_kinetic_energy sweep_msd sweep_coordination sweep_vacf sweep_fo
 done
 grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"; cat "$tmp/plots/sweep_tau_c.txt"; exit 1; }
 
-# Killed with SIGKILL three times, each at a random moment after the running process has
-# finished a window (every window is checkpointed), and resumed each time: the sweep ends with
+# Killed three times (SIGKILL, SIGTERM, SIGKILL), each at a random moment after the running process
+# has finished a window (every window is checkpointed), and resumed each time: the sweep ends with
 # the uninterrupted sweep's output, bit for bit.
 windows_logged() { grep -c "  window " "$tmp/killed.log" || true; }
 "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" > "$tmp/killed.log" 2>&1 &
@@ -78,8 +78,15 @@ for kill in 1 2 3; do
   before=$(windows_logged)
   for _ in $(seq 6000); do (( $(windows_logged) > before )) && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
   sleep "$((RANDOM % 2)).$((RANDOM % 10))"
-  kill -9 $pid 2>/dev/null || true
-  wait $pid 2>/dev/null && { echo "the sweep finished before kill $kill; make it longer"; exit 1; }
+  if [[ $kill == 2 ]]; then  # the graceful stop: exit 128 + 15 with a message
+    kill -TERM $pid
+    set +e; wait $pid; rc=$?; set -e
+    [[ $rc -eq 143 ]] || { echo "SIGTERM: exit $rc, not 143"; tail -3 "$tmp/killed.log"; exit 1; }
+    grep -q "stopped by SIGTERM" "$tmp/killed.log" || { echo "no stop message"; tail -3 "$tmp/killed.log"; exit 1; }
+  else
+    kill -9 $pid 2>/dev/null || true
+    wait $pid 2>/dev/null && { echo "the sweep finished before kill $kill; make it longer"; exit 1; }
+  fi
   "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 &
   pid=$!
 done
