@@ -81,18 +81,7 @@ state=(--set 'scene.kind="state"' --set "scene.state_file=\"$tmp/one.h5.checkpoi
        --set run.steps=500 --set analysis.enabled=false)
 "$repose" run "$tmp/run.toml" "${state[@]}" --set output.file=\"$tmp/s1.h5\" > "$tmp/s1.log" 2>&1 || { cat "$tmp/s1.log"; exit 1; }
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" "${state[@]}" --set output.file=\"$tmp/s2.h5\" > "$tmp/s2.log" 2>&1 || { cat "$tmp/s2.log"; exit 1; }
-/usr/bin/python3 - "$tmp" <<'PY'
-import sys, h5py, numpy as np
-tmp = sys.argv[1]
-def final(name):
-    with h5py.File(f"{tmp}/{name}.h5", "r") as f:
-        g = f["particles/final"]
-        order = np.argsort(g["id"][...])
-        return np.concatenate([g[k][...][order] for k in ("position", "velocity", "angular_velocity")])
-a, b = final("s1"), final("s2")
-assert a.shape == b.shape and np.array_equal(a.view(np.uint64), b.view(np.uint64)), "state scene: 2 ranks differ from one process"
-print(f"state scene replicated 2 x 1: {a.shape[0] // 3} particles bitwise equal on 1 and 2 ranks")
-PY
+/usr/bin/python3 "$(dirname "$0")/same_final.py" "$tmp/s1.h5" "$tmp/s2.h5" "state scene replicated 2 x 1: on 2 ranks as on one process"
 # SIGUSR1 to mpirun (forwarded to every rank): all ranks stop at one thermo line with a
 # checkpoint and exit 128 + 10; resumed on 2 ranks, the run ends with the one-process run's final
 # particles, bit for bit.
@@ -110,18 +99,7 @@ set -e
 (( $(grep -c "stopped by SIGUSR1 at step" "$tmp/u2.log") == 1 )) || { echo "not one stop message"; cat "$tmp/u2.log"; exit 1; }
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" "${long[@]}" --resume --set output.file=\"$tmp/u2.h5\" >> "$tmp/u2.log" 2>&1 || { cat "$tmp/u2.log"; exit 1; }
 [[ ! -e $tmp/u2.h5.partial ]] || { echo "the stopped attempt's partial output was left behind"; exit 1; }
-/usr/bin/python3 - "$tmp" <<'PY'
-import sys, h5py, numpy as np
-tmp = sys.argv[1]
-def final(name):
-    with h5py.File(f"{tmp}/{name}.h5", "r") as f:
-        g = f["particles/final"]
-        order = np.argsort(g["id"][...])
-        return np.concatenate([g[k][...][order] for k in ("position", "velocity", "angular_velocity")])
-a, b = final("u1"), final("u2")
-assert np.array_equal(a.view(np.uint64), b.view(np.uint64)), "stopped by SIGUSR1 and resumed: differs from one process"
-print(f"stopped by SIGUSR1 on 2 ranks and resumed: {a.shape[0] // 3} particles bitwise equal to one process")
-PY
+/usr/bin/python3 "$(dirname "$0")/same_final.py" "$tmp/u1.h5" "$tmp/u2.h5" "stopped by SIGUSR1 on 2 ranks and resumed: as one process uninterrupted"
 # A wrong grid is refused with the key named, and the job stops with the configuration exit code.
 set +e
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set parallel.px=3 --set parallel.py=1 > "$tmp/bad.log" 2>&1
