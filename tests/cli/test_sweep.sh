@@ -90,9 +90,16 @@ for kill in 1 2 3; do
   "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 &
   pid=$!
 done
-wait $pid || { echo "the last resume failed"; tail -5 "$tmp/killed.log"; exit 1; }
+# A fourth kill (SIGKILL) within the second bisection trial (10.5 deg, 6 windows), whose stage runs
+# on a pipeline of its own made from the bracket's flowing top: its resume continues that trial.
+for _ in $(seq 6000); do grep -q "theta 10.500  window 2 " "$tmp/killed.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+kill -9 $pid 2>/dev/null || true
+wait $pid 2>/dev/null && { echo "the sweep finished before the bisection kill; make it longer"; exit 1; }
+"$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 || { echo "the last resume failed"; tail -5 "$tmp/killed.log"; exit 1; }
 grep "resumed from" "$tmp/killed.log"
-(( $(grep -c "resumed from" "$tmp/killed.log") == 3 )) || { echo "not three resumes logged"; exit 1; }
+(( $(grep -c "resumed from" "$tmp/killed.log") == 4 )) || { echo "not four resumes logged"; exit 1; }
 grep -q "windows of the next" "$tmp/killed.log" || { echo "no resume within a stage"; exit 1; }
+grep "resumed from" "$tmp/killed.log" | tail -1 | grep -q "after 5 stages and [0-9]* windows of the next" ||
+  { echo "the bisection kill did not resume within the trial"; exit 1; }
 ls "$tmp" | grep -q "\.w_[0-9]*\.h5$" && { echo "window files left behind"; ls "$tmp"; exit 1; }
 /usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/sweep.h5" "$tmp/killed.h5" "identical to the uninterrupted sweep"
