@@ -381,6 +381,33 @@ bool kinetic_energy_steady(const std::vector<double>& m, int span, double tolera
          rel(m[n - 1], m[n - std::max(3, span)]) < tolerance;
 }
 
+void sweep_status(const RunConfig& c, std::ostream& log) {
+  if (!std::ifstream(c.checkpoint)) throw ConfigError(c.source + ": no sweep checkpoint " + c.checkpoint + " yet (key 'output.checkpoint')");
+  const Progress p = load(c);
+  const SweepResult& r = p.result;
+  log << std::fixed << std::setprecision(3) << c.checkpoint << ": " << p.stages.size() << " stages done\n";
+  for (std::size_t k = 0; k < p.stages.size(); ++k) {
+    const Stage& st = p.stages[k];
+    log << "  stage " << k << ": theta " << st.theta << "  " << name(st.outcome) << "  KE/N of the last window "
+        << std::scientific << std::setprecision(3) << st.ke_mean << std::fixed << "\n";
+  }
+  const char* phases[] = {"lowering", "bisecting theta_r", "raising to theta_m", "done"};
+  log << "now: " << phases[p.phase];
+  if (p.phase != Progress::Done) {
+    const bool bisecting = p.phase == Progress::Bisecting;
+    const double theta = bisecting ? 0.5 * (r.theta_r_lo + r.theta_r_hi) : p.theta;
+    log << "; stage " << p.stages.size() << " at theta " << theta;
+    if (bisecting) log << " (trial " << p.bisection + 1 << " of " << c.sweep.bisections << ")";
+    if (p.stage.windows > 0)
+      log << " under way: " << p.stage.windows << " windows done, KE/N of the last " << std::scientific << p.stage.means.back() << std::fixed;
+    else
+      log << " not begun";
+  }
+  log << "\n";
+  if (r.theta_r_hi > 0) log << "theta_r in [" << r.theta_r_lo << ", " << r.theta_r_hi << "] deg\n";
+  if (r.theta_m_hi > 0) log << "theta_m in (" << r.theta_m_lo << ", " << r.theta_m_hi << "] deg\n";
+}
+
 void check_sweep(const RunConfig& c, std::ostream& log) {
   log << describe_sweep(c);
   check_run(first_stage(c), log);

@@ -33,6 +33,9 @@ bool kinetic_energy_steady(const std::vector<double>& window_means, int span, do
 // states it continues from and the running stage's observers; resume: a killed sweep goes on
 // from its last completed window, with the same result bit for bit.
 SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume = false);
+// `repose sweep --status`: where the sweep in c.checkpoint stands (its stages, its phase, the
+// windows of the stage under way, the brackets), read from the checkpoint; runs nothing.
+void sweep_status(const RunConfig& c, std::ostream& log);
 // `repose sweep --check`: the sweep's settings and everything its first stage sets up before its
 // first step (check_run), logged; writes nothing.
 void check_sweep(const RunConfig& c, std::ostream& log);

@@ -65,11 +65,13 @@ int run_command(const std::string& config, const std::vector<std::string>& overr
   });
 }
 
-int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume, bool check) {
+int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume, bool check, bool status) {
   return guarded([&] {
     if (repose::mpi_world().size > 1) throw repose::ConfigError(config + ": `repose sweep` runs on one process; start it without mpirun");
     const repose::RunConfig c = repose::load_config(config, overrides);
-    check ? repose::check_sweep(c, std::cout) : void(repose::run_sweep(c, std::cout, resume));
+    if (status) repose::sweep_status(c, std::cout);
+    else if (check) repose::check_sweep(c, std::cout);
+    else repose::run_sweep(c, std::cout, resume);
   });
 }
 
@@ -102,6 +104,9 @@ int main(int argc, char** argv) {
   sweep->add_option("--set", overrides, "override a key, e.g. --set sweep.step=0.25 (repeatable)");
   sweep->add_flag("--resume", resume, "continue an interrupted sweep from its last completed window (output.checkpoint), bit for bit");
   sweep->add_flag("--check", check, check_help)->excludes("--resume");
+  bool status = false;
+  sweep->add_flag("--status", status, "print where the sweep in its checkpoint stands (stages, phase, windows of the stage under way, brackets); runs nothing")
+      ->excludes("--resume")->excludes("--check");
 
   auto* info = app.add_subcommand("info", "print what this build contains");
   (void)info;
@@ -127,7 +132,7 @@ int main(int argc, char** argv) {
     int code = 0;
     {
       Kokkos::ScopeGuard kokkos(argc, argv);
-      code = app.got_subcommand(run) ? run_command(config, overrides, resume, check) : sweep_command(config, overrides, resume, check);
+      code = app.got_subcommand(run) ? run_command(config, overrides, resume, check) : sweep_command(config, overrides, resume, check, status);
     }
     return mpi.finish(code);
   }

@@ -39,6 +39,10 @@ TOML
 export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
 "$repose" sweep "$tmp/sweep.toml" > "$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
 grep "theta_r in" "$tmp/log"
+# --status reads the finished sweep's checkpoint: every stage, the phase, the brackets.
+"$repose" sweep "$tmp/sweep.toml" --status > "$tmp/status" 2>&1 || { cat "$tmp/status"; exit 1; }
+grep -q "^now: done" "$tmp/status" && grep -q "theta_r in \[10.500, 12.000\] deg" "$tmp/status" &&
+  (( $(grep -c "^  stage [0-9]*: theta" "$tmp/status") == 11 )) || { echo "--status of the finished sweep:"; cat "$tmp/status"; exit 1; }
 # The sweep sets theta itself: the log's gravity line shows the first stage's, not gravity.theta.
 grep -q "gravity: g = 1 at theta = 24 deg" "$tmp/log" || { echo "log: wrong first-stage gravity line"; grep "gravity:" "$tmp/log"; exit 1; }
 /usr/bin/python3 - "$tmp/sweep.h5" <<'PY'
@@ -72,6 +76,14 @@ grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"
 # has finished a window (every window is checkpointed), and resumed each time: the sweep ends with
 # the uninterrupted sweep's output, bit for bit.
 windows_logged() { grep -c "  window " "$tmp/killed.log" || true; }
+# What --status says of the killed sweep is where its resume must begin.
+expect_resume() {
+  "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --status > "$tmp/status" 2>&1 || { cat "$tmp/status"; exit 1; }
+  local stages windows
+  stages=$(sed -n 's/.*: \([0-9]*\) stages done$/\1/p' "$tmp/status")
+  windows=$(sed -n 's/.* under way: \([0-9]*\) windows done.*/\1/p' "$tmp/status")
+  echo "after $stages stages${windows:+ and $windows windows of the next}" >> "$tmp/expected"
+}
 "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" > "$tmp/killed.log" 2>&1 &
 pid=$!
 for kill in 1 2 3; do
@@ -87,6 +99,7 @@ for kill in 1 2 3; do
     kill -9 $pid 2>/dev/null || true
     wait $pid 2>/dev/null && { echo "the sweep finished before kill $kill; make it longer"; exit 1; }
   fi
+  expect_resume
   "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 &
   pid=$!
 done
@@ -95,11 +108,14 @@ done
 for _ in $(seq 6000); do grep -q "theta 10.500  window 2 " "$tmp/killed.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
 kill -9 $pid 2>/dev/null || true
 wait $pid 2>/dev/null && { echo "the sweep finished before the bisection kill; make it longer"; exit 1; }
+expect_resume
 "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 || { echo "the last resume failed"; tail -5 "$tmp/killed.log"; exit 1; }
 grep "resumed from" "$tmp/killed.log"
 (( $(grep -c "resumed from" "$tmp/killed.log") == 4 )) || { echo "not four resumes logged"; exit 1; }
 grep -q "windows of the next" "$tmp/killed.log" || { echo "no resume within a stage"; exit 1; }
 grep "resumed from" "$tmp/killed.log" | tail -1 | grep -q "after 5 stages and [0-9]* windows of the next" ||
   { echo "the bisection kill did not resume within the trial"; exit 1; }
+diff <(sed 's/.*checkpoint //' <(grep "resumed from" "$tmp/killed.log")) "$tmp/expected" ||
+  { echo "--status did not say where the resumes began"; exit 1; }
 ls "$tmp" | grep -q "\.w_[0-9]*\.h5$" && { echo "window files left behind"; ls "$tmp"; exit 1; }
 /usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/sweep.h5" "$tmp/killed.h5" "identical to the uninterrupted sweep"
