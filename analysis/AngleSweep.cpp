@@ -244,6 +244,8 @@ Progress load(const RunConfig& c) {
     p.stage.ke_last = sn[1];
     p.stage.means = in.doubles("/sweep_progress/stage/means");
     p.stage.thermo = in.doubles("/sweep_progress/stage/thermo");
+    if (p.stage.windows < 1 || p.stage.means.size() != std::size_t(p.stage.windows) || p.stage.thermo.size() % thermo_width != 0)
+      throw std::runtime_error(c.checkpoint + ": /sweep_progress/stage is inconsistent (windows, means and thermo rows disagree)");
   }
   return p;
 }
