@@ -324,9 +324,9 @@ void remove_window_files(const RunConfig& c, int k) {
   for (int w = 0; w < c.sweep.max_windows; ++w) std::remove(window_file(c, k, w).c_str());
 }
 
-// The output from the stage files and the summary, written atomically; the stage files go.
-void assemble(const RunConfig& c, Progress& p) {
-  write_atomically(c.output, [&](const std::string& tmp) {
+// The sweep's output at `path` from the completed stages' files and the summary, atomically.
+void write_output(const RunConfig& c, const Progress& p, const std::string& path) {
+  write_atomically(path, [&](const std::string& tmp) {
     Hdf5File out(tmp);
     out.attribute("/", "repose_version", build_info().version);
     out.attribute("/", "git_hash", build_info().git_hash);
@@ -351,6 +351,11 @@ void assemble(const RunConfig& c, Progress& p) {
     out.attribute("/sweep", "ke_stop", c.sweep.ke_stop);
     out.close();
   });
+}
+
+// The output, then the stage files go.
+void assemble(const RunConfig& c, Progress& p) {
+  write_output(c, p, c.output);
   for (std::size_t k = 0; k < p.stages.size(); ++k) std::remove(stage_file(c, int(k)).c_str());
   p.result.stages = int(p.stages.size());
 }
@@ -383,7 +388,7 @@ bool kinetic_energy_steady(const std::vector<double>& m, int span, double tolera
          rel(m[n - 1], m[n - std::max(3, span)]) < tolerance;
 }
 
-void sweep_status(const RunConfig& c, std::ostream& log) {
+void sweep_status(const RunConfig& c, std::ostream& log, bool preview) {
   if (!std::ifstream(c.checkpoint)) throw ConfigError(c.source + ": no sweep checkpoint " + c.checkpoint + " yet (key 'output.checkpoint')");
   const Progress p = load(c);
   const SweepResult& r = p.result;
@@ -408,6 +413,10 @@ void sweep_status(const RunConfig& c, std::ostream& log) {
   log << "\n";
   if (r.theta_r_hi > 0) log << "theta_r in [" << r.theta_r_lo << ", " << r.theta_r_hi << "] deg\n";
   if (r.theta_m_hi > 0) log << "theta_m in (" << r.theta_m_lo << ", " << r.theta_m_hi << "] deg\n";
+  if (!preview || p.stages.empty()) return;
+  const std::string path = c.output + ".preview.h5";
+  write_output(c, p, path);
+  log << "wrote " << path << ": the " << p.stages.size() << " completed stages as the sweep's output would hold them (repose plot " << path << ")\n";
 }
 
 void check_sweep(const RunConfig& c, std::ostream& log) {

@@ -35,7 +35,8 @@ bool kinetic_energy_steady(const std::vector<double>& window_means, int span, do
 SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume = false);
 // `repose sweep --status`: where the sweep in c.checkpoint stands (its stages, its phase, the
 // windows of the stage under way, the brackets), read from the checkpoint; runs nothing.
-void sweep_status(const RunConfig& c, std::ostream& log);
+// preview (`--preview`): also writes OUTPUT.preview.h5, the completed stages as the sweep's output.
+void sweep_status(const RunConfig& c, std::ostream& log, bool preview = false);
 // `repose sweep --check`: the sweep's settings and everything its first stage sets up before its
 // first step (check_run), logged; writes nothing.
 void check_sweep(const RunConfig& c, std::ostream& log);

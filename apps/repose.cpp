@@ -65,11 +65,12 @@ int run_command(const std::string& config, const std::vector<std::string>& overr
   });
 }
 
-int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume, bool check, bool status) {
+int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume, bool check, bool status,
+                  bool preview) {
   return guarded([&] {
     if (repose::mpi_world().size > 1) throw repose::ConfigError(config + ": `repose sweep` runs on one process; start it without mpirun");
     const repose::RunConfig c = repose::load_config(config, overrides);
-    if (status) repose::sweep_status(c, std::cout);
+    if (status || preview) repose::sweep_status(c, std::cout, preview);
     else if (check) repose::check_sweep(c, std::cout);
     else repose::run_sweep(c, std::cout, resume);
   });
@@ -107,6 +108,9 @@ int main(int argc, char** argv) {
   bool status = false;
   sweep->add_flag("--status", status, "print where the sweep in its checkpoint stands (stages, phase, windows of the stage under way, brackets); runs nothing")
       ->excludes("--resume")->excludes("--check");
+  bool preview = false;
+  sweep->add_flag("--preview", preview, "--status, and write OUTPUT.preview.h5 from the completed stages, for `repose plot`")
+      ->excludes("--resume")->excludes("--check");
 
   auto* info = app.add_subcommand("info", "print what this build contains");
   (void)info;
@@ -132,7 +136,7 @@ int main(int argc, char** argv) {
     int code = 0;
     {
       Kokkos::ScopeGuard kokkos(argc, argv);
-      code = app.got_subcommand(run) ? run_command(config, overrides, resume, check) : sweep_command(config, overrides, resume, check, status);
+      code = app.got_subcommand(run) ? run_command(config, overrides, resume, check) : sweep_command(config, overrides, resume, check, status, preview);
     }
     return mpi.finish(code);
   }

@@ -53,6 +53,9 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     with h5py.File(a.output, "r") as f:
         stem = os.path.splitext(os.path.basename(a.output))[0]
+        if "sweep" in f and "theta" not in f["sweep"]:
+            sys.exit(f"repose plot: {a.output} holds one stage of a sweep under way; `repose sweep CONFIG --preview` "
+                     "writes OUTPUT.preview.h5 with every completed stage, which repose plot draws")
         if "sweep" in f:  # written by `repose sweep`
             sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
             from repose_sweep import sweep_figures

@@ -109,6 +109,30 @@ for _ in $(seq 6000); do grep -q "theta 10.500  window 2 " "$tmp/killed.log" && 
 kill -9 $pid 2>/dev/null || true
 wait $pid 2>/dev/null && { echo "the sweep finished before the bisection kill; make it longer"; exit 1; }
 expect_resume
+# --preview writes the 5 completed stages as the output would hold them: the same data as the
+# uninterrupted sweep's first 5 stages (bit for bit but the profiles), and `repose plot` draws it.
+"$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --preview > "$tmp/preview.log" 2>&1 || { cat "$tmp/preview.log"; exit 1; }
+/usr/bin/python3 - "$tmp/killed.h5.preview.h5" "$tmp/sweep.h5" <<'PY'
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+stages = sorted(k for k in a["sweep"] if k.startswith("stage_"))
+assert stages == [f"stage_{k}" for k in range(5)], stages
+assert np.array_equal(a["sweep/theta"][()], b["sweep/theta"][()][:5])
+names = []
+a.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and n.startswith("sweep/stage_") else None)
+for n in names:  # the depth profiles are summed with atomics: to 1e-12, as same_outputs.py
+    x, y = a[n][()], b[n][()]
+    assert (np.allclose(x, y, rtol=1e-12, atol=1e-14) if "profiles" in n else np.array_equal(x, y)), n
+print(f"preview: {len(stages)} stages, {len(names)} datasets as in the uninterrupted sweep")
+PY
+"$repose" plot "$tmp/killed.h5.preview.h5" --out "$tmp/preview_plots" > "$tmp/preview_plot.log" 2>&1 || { cat "$tmp/preview_plot.log"; exit 1; }
+[[ -s $tmp/preview_plots/killed.h5.preview_sweep_kinetic_energy.png ]] || { echo "no preview figure"; ls "$tmp/preview_plots"; exit 1; }
+# One stage's file is not a sweep's output: repose plot says what to use instead.
+set +e
+"$repose" plot "$tmp/killed.h5.stage_0.h5" --out "$tmp/stage_plots" > "$tmp/stage_plot.log" 2>&1
+rc=$?
+set -e
+[[ $rc -ne 0 ]] && grep -q -- "--preview" "$tmp/stage_plot.log" || { echo "plot of a stage file: exit $rc"; cat "$tmp/stage_plot.log"; exit 1; }
 "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 || { echo "the last resume failed"; tail -5 "$tmp/killed.log"; exit 1; }
 grep "resumed from" "$tmp/killed.log"
 (( $(grep -c "resumed from" "$tmp/killed.log") == 4 )) || { echo "not four resumes logged"; exit 1; }
