@@ -34,6 +34,7 @@ class DynamicsObserver final : public Observer<Space> {
     return corr_.bytes_per_item() + sizeof(double) * 3;  // + origins, non-affine x
   }
   std::string name() const override { return "msd+vacf"; }
+  bool reads_contacts() const override { return false; }
   std::string describe() const override {
     const auto& schedule = corr_.schedule();
     const auto& spec = schedule.spec();

@@ -47,7 +47,14 @@ class ObserverSet final : public AnalysisStage {
     return next;
   }
   void sample(Engine& engine) override {
-    const SampleView<Space> view = source(engine).sample_view();
+    const auto start = std::chrono::steady_clock::now();
+    const long step = engine.step();
+    bool contacts = false;
+    for (const auto& o : observers_) contacts = contacts || (step % o->every() == 0 && o->reads_contacts());
+    // Under MPI: the scene gathered, its contacts only when an observer due reads them.
+    const SampleView<Space> view = contacts ? source(engine).sample_view() : source(engine).particle_view();
+    Kokkos::fence();
+    view_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (std::size_t k = 0; k < observers_.size(); ++k) {
       if (view.step % observers_[k]->every() != 0) continue;
       const auto t0 = std::chrono::steady_clock::now();
@@ -59,6 +66,7 @@ class ObserverSet final : public AnalysisStage {
   std::vector<std::pair<std::string, double>> timings() const override {
     std::vector<std::pair<std::string, double>> out;
     for (std::size_t k = 0; k < observers_.size(); ++k) out.emplace_back(observers_[k]->name(), seconds_[k]);
+    if (!observers_.empty()) out.emplace_back("gather", view_seconds_);
     return out;
   }
   void write(Hdf5File& out) override {
@@ -106,6 +114,7 @@ class ObserverSet final : public AnalysisStage {
   }
   std::vector<std::unique_ptr<Observer<Space>>> observers_;
   std::vector<double> seconds_;
+  double view_seconds_ = 0;  // getting the sample: about nothing on one process, a gather under MPI
 };
 
 }  // namespace

@@ -16,6 +16,8 @@ class Observer {
   virtual ~Observer() = default;
   virtual int every() const = 0;
   virtual void sample(const SampleView<Space>& view) = 0;
+  // false: sample() reads the particles only, not the neighbour rows and contact forces.
+  virtual bool reads_contacts() const { return true; }
   virtual void write(Hdf5File& out) = 0;
   virtual std::string name() const = 0;      // short, for timings
   virtual std::string describe() const = 0;  // one line for the run log

@@ -28,6 +28,9 @@ class SampleSource {
   virtual ~SampleSource() = default;
   // Valid after Engine::run(steps, true): the forces are those of the last step.
   virtual SampleView<Space> sample_view() = 0;
+  // The same for observers that read the particles only: under MPI its gathered rows are empty
+  // (every count 0), which saves gathering them (the bulk of a gather).
+  virtual SampleView<Space> particle_view() { return sample_view(); }
 };
 
 }  // namespace repose

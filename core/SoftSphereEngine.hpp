@@ -138,10 +138,8 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
   }
 
   // Under MPI: the whole scene gathered on every rank (parallel/GatherSample.hpp).
-  SampleView<Space> sample_view() override {
-    const SampleView<Space> local{p_, list_, stats_, setup_.box, setup_.gravity, step_, step_ * setup_.dt};
-    return domain_ ? gather_sample(local, domain_->decomposition().comm) : local;
-  }
+  SampleView<Space> sample_view() override { return view(true); }
+  SampleView<Space> particle_view() override { return view(false); }
 
   // Seconds spent in halo exchange and migration (0 without a domain decomposition).
   double communication_seconds() const { return domain_ ? domain_->comm_seconds() : 0.0; }
@@ -220,12 +218,18 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
     judge_overlap(w, step_, warn, warned_overlap_);
   }
 
+  SampleView<Space> view(bool rows) {
+    const SampleView<Space> local{p_, list_, stats_, setup_.box, setup_.gravity, step_, step_ * setup_.dt};
+    return domain_ ? gather_(local, domain_->decomposition().comm, rows) : local;
+  }
+
   EngineSetup setup_;
   Particles<Space> p_;
   NeighborList<Space> list_;
   ContactStats<Space> stats_;
   WallSet walls_;
   std::optional<Domain<Space>> domain_;
+  SampleGather<Space> gather_;  // under MPI: the analysis stage's samples, buffers kept
   long step_ = 0;
   bool warned_overlap_ = false;
 };

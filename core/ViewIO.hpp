@@ -9,16 +9,23 @@
 
 namespace repose {
 
+// Into `out`, whose capacity is kept (for callers that convert the same View repeatedly).
 template <class View>
-std::vector<double> to_vector(const View& v) {
+void to_vector_into(const View& v, std::vector<double>& out) {
   const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-  std::vector<double> out;
+  out.clear();
   out.reserve(h.size());
   const std::size_t e1 = View::rank > 1 ? h.extent(1) : 1, e2 = View::rank > 2 ? h.extent(2) : 1, e3 = View::rank > 3 ? h.extent(3) : 1;
   for (std::size_t i = 0; i < h.extent(0); ++i)
     for (std::size_t j = 0; j < e1; ++j)
       for (std::size_t k = 0; k < e2; ++k)
         for (std::size_t l = 0; l < e3; ++l) out.push_back(double(h.access(i, j, k, l)));
+}
+
+template <class View>
+std::vector<double> to_vector(const View& v) {
+  std::vector<double> out;
+  to_vector_into(v, out);
   return out;
 }
 

@@ -1,23 +1,6 @@
 #include "parallel/GatherState.hpp"
 
-#include <cstdint>
-#include <vector>
-
-#include "core/ViewIO.hpp"
-
 namespace repose {
-
-HostParticles gather_particles(const HostParticles& local, MPI_Comm comm) {
-  int n = local.n;
-  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT, MPI_SUM, comm);
-  HostParticles all(n);
-  HostParticles& mine = const_cast<HostParticles&>(local);  // for_each_field visits by reference only
-  std::vector<std::vector<double>> fields;
-  mine.for_each_field([&](auto& view) { fields.push_back(allgather(to_vector(first_rows(view, local.n)), comm)); });
-  std::size_t k = 0;
-  all.for_each_field([&](auto& view) { from_vector(view, fields[k++], "gathered particles"); });
-  return all;
-}
 
 EngineState gather_state(const EngineState& local, MPI_Comm comm) {
   EngineState all;

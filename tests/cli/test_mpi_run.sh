@@ -4,7 +4,8 @@
 # on one process, and whose in-situ analysis results (every /analysis dataset) agree with it to
 # reduction rounding (relative 1e-9); its checkpoint, written on 2 ranks, continues on
 # one process (and one written on one process continues on 3 ranks) to the same end, bit for bit;
-# stopped by SIGUSR1 through mpirun, it checkpoints on every rank at one step and resumes.
+# stopped by SIGUSR1 through mpirun, it checkpoints on every rank at one step and resumes; the
+# 2-rank log times the sample gather.
 #   test_mpi_run.sh REPOSE_BINARY MPIEXEC [MPIEXEC_FLAGS...]
 set -euo pipefail
 repose=$1; shift
@@ -33,6 +34,7 @@ export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
 "$repose" run "$tmp/run.toml" --set output.file=\"$tmp/one.h5\" > "$tmp/one.log" 2>&1 || { cat "$tmp/one.log"; exit 1; }
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set output.file=\"$tmp/two.h5\" > "$tmp/two.log" 2>&1 || { cat "$tmp/two.log"; exit 1; }
 grep -q "2 MPI ranks" "$tmp/two.log" || { echo "the 2-rank log does not name its decomposition"; cat "$tmp/two.log"; exit 1; }
+grep -q "analysis time:.* gather [0-9.]* s;" "$tmp/two.log" || { echo "the 2-rank log does not time the sample gather"; cat "$tmp/two.log"; exit 1; }
 # Half the run on 2 ranks, the rest on one process; half on one process, the rest on 3 ranks.
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set run.steps=1500 --set output.file=\"$tmp/a.h5\" > "$tmp/a1.log" 2>&1 || { cat "$tmp/a1.log"; exit 1; }
 "$repose" run "$tmp/run.toml" --resume --set output.file=\"$tmp/a.h5\" > "$tmp/a2.log" 2>&1 || { cat "$tmp/a2.log"; exit 1; }
