@@ -20,6 +20,7 @@
 #include "core/Simulation.hpp"
 #include "core/NumberText.hpp"
 #include "core/StopSignal.hpp"
+#include "parallel/MpiWorld.hpp"
 
 namespace repose {
 
@@ -63,9 +64,14 @@ struct StagePartial {
   double ke_last = 0;
 };
 
-// After a signal (StopSignal.hpp): stops the sweep where its last checkpoint leaves it.
+// Under mpirun every rank runs the same protocol on its part of the scene (the thermo and the
+// analysis agree on every rank, so every rank takes the same decisions); rank 0 alone logs and
+// writes the files, from states and results every rank holds.
+bool root() { return mpi_world().rank == 0; }
+
+// After a signal (StopSignal.hpp) on any rank: stops the sweep where its last checkpoint leaves it.
 void stop_if_asked(const RunConfig& c, const std::string& where) {
-  const int sig = stop_signal();
+  const int sig = agreed_stop_signal();
   if (sig == 0) return;
   throw StopRequested(sig, "stopped by " + signal_name(sig) + " " + where + ": " + c.checkpoint +
                                " holds the sweep after its last completed window; `repose sweep " + c.source +
@@ -96,12 +102,13 @@ class StageRunner {
     for (; w < s_.max_windows; ++w) {
       window(engine, *analysis, part, st);
       part.means.push_back(st.ke_mean);
-      write_atomically(window_file(c_, k, w), [&](const std::string& tmp) {
-        Hdf5File out(tmp);
-        out.set_prefix(window_group(k, w));
-        analysis->write(out);
-        out.close();
-      });
+      if (root())
+        write_atomically(window_file(c_, k, w), [&](const std::string& tmp) {
+          Hdf5File out(tmp);
+          out.set_prefix(window_group(k, w));
+          analysis->write(out);
+          out.close();
+        });
       log_ << "  theta " << std::fixed << std::setprecision(3) << theta << "  window " << w << std::scientific
            << std::setprecision(3) << "  KE/N mean " << st.ke_mean << "  last " << st.ke_last << "\n" << std::flush;
       st.outcome = outcome(part.means, w, raising, st.ke_last);
@@ -129,6 +136,7 @@ class StageRunner {
 
   // The stage's file, atomically: its thermo rows, its windows' files, its cumulative analysis.
   void write_stage(int k, int windows, const StagePartial& part, AnalysisStage& analysis, const Stage& st) const {
+    if (!root()) return;
     const std::string group = stage_group(k);
     write_atomically(stage_file(c_, k), [&](const std::string& tmp) {
       Hdf5File out(tmp);
@@ -158,8 +166,12 @@ class StageRunner {
       if (sampling) analysis.sample(engine);
       if (target != next_line) continue;
       const Thermo t = engine.thermo();
-      const double n = std::max(1, t.n_flowing), ke = t.ke_trans / n;
-      part.thermo.insert(part.thermo.end(), {double(t.step), t.time, ke, t.ke_rot / n, t.z_all});
+      const double n = std::max(1, t.n_flowing);
+      double row[thermo_width] = {double(t.step), t.time, t.ke_trans / n, t.ke_rot / n, t.z_all};
+      // Rank 0's numbers on every rank, so that no reduction rounding can part their decisions.
+      if (mpi_world().size > 1) MPI_Bcast(row, thermo_width, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+      const double ke = row[2];
+      part.thermo.insert(part.thermo.end(), row, row + thermo_width);
       sum += ke;
       ++rows;
       st.ke_last = ke;
@@ -199,6 +211,7 @@ struct Progress {
 
 // analysis: the running stage's observers, saved with a mid-stage checkpoint.
 void save(const RunConfig& c, const Scene& scene, const Progress& p, const AnalysisStage* analysis = nullptr) {
+  if (!root()) return;
   Checkpoint ck;
   ck.state = p.current;
   keep_geometry(ck, scene);
@@ -321,6 +334,7 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
 
 // A completed stage's window files, once the checkpoint no longer needs them.
 void remove_window_files(const RunConfig& c, int k) {
+  if (!root()) return;
   for (int w = 0; w < c.sweep.max_windows; ++w) std::remove(window_file(c, k, w).c_str());
 }
 
@@ -355,9 +369,10 @@ void write_output(const RunConfig& c, const Progress& p, const std::string& path
 
 // The output, then the stage files go.
 void assemble(const RunConfig& c, Progress& p) {
+  p.result.stages = int(p.stages.size());
+  if (!root()) return;
   write_output(c, p, c.output);
   for (std::size_t k = 0; k < p.stages.size(); ++k) std::remove(stage_file(c, int(k)).c_str());
-  p.result.stages = int(p.stages.size());
 }
 
 RunConfig first_stage(const RunConfig& c) {
@@ -389,6 +404,7 @@ bool kinetic_energy_steady(const std::vector<double>& m, int span, double tolera
 }
 
 void sweep_status(const RunConfig& c, std::ostream& log, bool preview) {
+  if (!root()) return;
   if (!std::ifstream(c.checkpoint)) throw ConfigError(c.source + ": no sweep checkpoint " + c.checkpoint + " yet (key 'output.checkpoint')");
   const Progress p = load(c);
   const SweepResult& r = p.result;
@@ -420,15 +436,17 @@ void sweep_status(const RunConfig& c, std::ostream& log, bool preview) {
 }
 
 void check_sweep(const RunConfig& c, std::ostream& log) {
-  log << describe_sweep(c);
+  if (root()) log << describe_sweep(c);
   check_run(first_stage(c), log);
 }
 
-SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
+SweepResult run_sweep(const RunConfig& c, std::ostream& log_to, bool resume) {
   const SweepSpec& s = c.sweep;
+  std::ostream null_log(nullptr);
+  std::ostream& log = root() ? log_to : null_log;
   log << format(build_info()) << "\n" << describe(first_stage(c)) << "\n" << describe_sweep(c);
   const Scene scene = make_scene(c, log);
-  EngineSetup setup = c.setup;
+  EngineSetup setup = process_setup(c);
   setup.box = scene.box;
   setup.walls = scene.walls(setup.params);
   StageRunner runner(c, log);
@@ -455,6 +473,7 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log, bool resume) {
     p.theta = p.flowing_theta = s.theta_start;
     pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene, log));
   }
+  if (pipe) log << "engine: " << pipe->engine->description() << "\n";
   while (p.phase != Progress::Done) {
     next_stage(c, scene, setup, runner, pipe, p, log);
     save(c, scene, p);

@@ -68,7 +68,6 @@ int run_command(const std::string& config, const std::vector<std::string>& overr
 int sweep_command(const std::string& config, const std::vector<std::string>& overrides, bool resume, bool check, bool status,
                   bool preview) {
   return guarded([&] {
-    if (repose::mpi_world().size > 1) throw repose::ConfigError(config + ": `repose sweep` runs on one process; start it without mpirun");
     const repose::RunConfig c = repose::load_config(config, overrides);
     if (status || preview) repose::sweep_status(c, std::cout, preview);
     else if (check) repose::check_sweep(c, std::cout);

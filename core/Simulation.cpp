@@ -27,6 +27,16 @@
 
 namespace repose {
 
+EngineSetup process_setup(const RunConfig& c) {
+  EngineSetup setup = c.setup;
+  const auto& grid = setup.parallel.grid;
+  if (grid[0] > 0 && grid[0] * grid[1] != mpi_world().size)
+    throw ConfigError(c.source + ": keys 'parallel.px' x 'parallel.py' = " + std::to_string(grid[0]) + " x " +
+                      std::to_string(grid[1]) + " must equal the number of MPI ranks, " + std::to_string(mpi_world().size));
+  if (mpi_world().size > 1) setup.parallel.comm = MPI_COMM_WORLD;
+  return setup;
+}
+
 namespace {
 
 const char* const thermo_fields[] = {"step", "time", "ke_trans", "ke_rot", "pe_grav", "elastic", "diss_normal",
@@ -146,12 +156,7 @@ void check_resumable(const RunConfig& c, const Checkpoint& ck) {
 
 // The pipeline at step 0 from the scene, or at the checkpoint's step from it.
 Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream& log) {
-  EngineSetup setup = c.setup;
-  const auto& grid = setup.parallel.grid;
-  if (grid[0] > 0 && grid[0] * grid[1] != mpi_world().size)
-    throw ConfigError(c.source + ": keys 'parallel.px' x 'parallel.py' = " + std::to_string(grid[0]) + " x " +
-                      std::to_string(grid[1]) + " must equal the number of MPI ranks, " + std::to_string(mpi_world().size));
-  if (mpi_world().size > 1) setup.parallel.comm = MPI_COMM_WORLD;
+  EngineSetup setup = process_setup(c);
   if (resume) {
     ck = read_checkpoint(c.checkpoint);
     check_resumable(c, ck);
@@ -223,9 +228,9 @@ void check_run(const RunConfig& c, std::ostream& log_to) {
 }
 
 // A signal seen by any rank stops every rank at the same thermo line.
-int agreed_stop_signal(bool parallel) {
+int agreed_stop_signal() {
   int sig = stop_signal();
-  if (parallel) MPI_Allreduce(MPI_IN_PLACE, &sig, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (mpi_world().size > 1) MPI_Allreduce(MPI_IN_PLACE, &sig, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return sig;
 }
 
@@ -287,7 +292,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
       summary.last = t;
       if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps)
         frames.append(out, engine.owned_particles(), done, done * c.setup.dt);
-      const int stop = agreed_stop_signal(parallel);
+      const int stop = agreed_stop_signal();
       if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps || stop) {
         ck.state = engine.state();
         if (root) write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });

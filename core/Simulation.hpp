@@ -26,4 +26,11 @@ RunSummary run_simulation(const RunConfig& config, std::ostream& log, bool resum
 // Throws what run_simulation throws for a bad configuration or an unstable time step.
 void check_run(const RunConfig& config, std::ostream& log);
 
+// The configuration's engine setup for this process: under mpirun, on MPI_COMM_WORLD (the
+// configured rank grid checked against the rank count).
+EngineSetup process_setup(const RunConfig& config);
+
+// The stop signal (StopSignal.hpp) seen by any rank, on every rank; call on all ranks at once.
+int agreed_stop_signal();
+
 }  // namespace repose

@@ -70,6 +70,11 @@ add_test(NAME test_mpi_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mpi_run.
          ${MPIEXEC_EXECUTABLE} ${repose_mpi_flags})
 set_tests_properties(test_mpi_run PROPERTIES LABELS "cli;mpi")
 
+# `repose sweep` under mpirun: the one-process sweep's decisions and results, and a stop resumed.
+add_test(NAME test_mpi_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mpi_sweep.sh $<TARGET_FILE:repose>
+         ${MPIEXEC_EXECUTABLE} ${repose_mpi_flags})
+set_tests_properties(test_mpi_sweep PROPERTIES LABELS "cli;mpi")
+
 # The event-driven engine end to end: a rough gas with analysis, resumed bit for bit; bad keys.
 add_test(NAME test_event_driven_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_event_driven_run.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_event_driven_run PROPERTIES LABELS cli)

@@ -11,6 +11,7 @@ set -euo pipefail
 repose=$1; shift
 mpiexec=("$@")
 tmp=$(mktemp -d)
+source "$(dirname "$0")/signal_when.sh"
 trap 'rm -rf "$tmp"' EXIT
 cat > "$tmp/run.toml" <<TOML
 [scene]
@@ -91,13 +92,8 @@ long=(--set run.steps=12000)
 "$repose" run "$tmp/run.toml" "${long[@]}" --set output.file=\"$tmp/u1.h5\" > "$tmp/u1.log" 2>&1 || { cat "$tmp/u1.log"; exit 1; }
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" "${long[@]}" --set output.file=\"$tmp/u2.h5\" > "$tmp/u2.log" 2>&1 &
 pid=$!
-for _ in $(seq 6000); do grep -q "KE/N" "$tmp/u2.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
-kill -USR1 $pid
-set +e
-wait $pid
-code=$?
-set -e
-[[ $code -eq 138 ]] || { echo "SIGUSR1: exit $code, not 138"; cat "$tmp/u2.log"; exit 1; }
+signal_when "KE/N" "$tmp/u2.log" USR1
+[[ $rc -eq 138 ]] || { echo "SIGUSR1: exit $rc, not 138"; cat "$tmp/u2.log"; exit 1; }
 (( $(grep -c "stopped by SIGUSR1 at step" "$tmp/u2.log") == 1 )) || { echo "not one stop message"; cat "$tmp/u2.log"; exit 1; }
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" "${long[@]}" --resume --set output.file=\"$tmp/u2.h5\" >> "$tmp/u2.log" 2>&1 || { cat "$tmp/u2.log"; exit 1; }
 [[ ! -e $tmp/u2.h5.partial ]] || { echo "the stopped attempt's partial output was left behind"; exit 1; }

@@ -7,6 +7,7 @@
 set -euo pipefail
 repose=$1
 tmp=$(mktemp -d)
+source "$(dirname "$0")/signal_when.sh"
 trap 'kill -9 $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
 cat > "$tmp/run.toml" <<TOML
 [scene]
@@ -54,12 +55,7 @@ wait $pid || { echo "the last resume failed"; tail -5 "$tmp/run.log"; exit 1; }
 sig=(--set run.checkpoint_every=0 --set output.file=\"$tmp/sig.h5\")
 "$repose" run "$tmp/run.toml" "${sig[@]}" > "$tmp/sig.log" 2>&1 &
 pid=$!
-for _ in $(seq 6000); do grep -q "KE/N" "$tmp/sig.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
-kill -TERM $pid
-set +e
-wait $pid
-rc=$?
-set -e
+signal_when "KE/N" "$tmp/sig.log" TERM
 [[ $rc -eq 143 ]] || { echo "SIGTERM: exit $rc, not 143"; cat "$tmp/sig.log"; exit 1; }
 grep "stopped by SIGTERM at step" "$tmp/sig.log"
 grep -q -- "--resume\` continues bit for bit" "$tmp/sig.log" || { echo "no resume command in the message"; exit 1; }

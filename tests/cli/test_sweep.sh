@@ -10,32 +10,7 @@ set -euo pipefail
 repose=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cat > "$tmp/sweep.toml" <<TOML
-[scene]
-lx = 8.0
-ly = 5.0
-n_flowing = 400
-[gravity]
-theta = 10.0
-[run]
-thermo_every = 1000
-[analysis]
-correlate_every = 50
-force_every = 100
-[sweep]
-theta_start = 24.0
-theta_end = 6.0
-step = 6.0
-window = 8000
-min_windows = 3
-max_windows = 8
-bisections = 2
-raise_step = 3.0
-ke_stop = 5e-5
-ke_start = 1e-2
-[output]
-file = "$tmp/sweep.h5"
-TOML
+{ cat "$(dirname "$0")/small_sweep.toml"; printf '[output]\nfile = "%s"\n' "$tmp/sweep.h5"; } > "$tmp/sweep.toml"
 export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
 "$repose" sweep "$tmp/sweep.toml" > "$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
 grep "theta_r in" "$tmp/log"
