@@ -15,6 +15,10 @@
 
 namespace {
 
+// Set when the work ended on a stop request: under mpirun also on the ranks that stopped because
+// another rank saw the signal (the ranks agree on it), which must end normally too.
+bool stopped_on_request = false;
+
 // Runs `work`, turning its errors into messages and exit codes: 2 configuration, 3 numerical, 1 other;
 // 128 + the signal for a run stopped by one (after its checkpoint).
 template <class F>
@@ -23,6 +27,7 @@ int guarded(F work) {
     work();
     return 0;
   } catch (const repose::StopRequested& e) {
+    stopped_on_request = true;
     if (repose::mpi_world().rank == 0) std::cerr << "repose: " << e.what() << "\n";
     return 128 + e.signal;
   } catch (const repose::ConfigError& e) {
@@ -49,8 +54,7 @@ class MpiSession {
   }
   int finish(int code) const {
     // Every rank stops on a signal at the same step and ends normally.
-    const bool stopped = repose::stop_signal() != 0 && code == 128 + repose::stop_signal();
-    if (on_ && code != 0 && !stopped && repose::mpi_world().size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+    if (on_ && code != 0 && !stopped_on_request && repose::mpi_world().size > 1) MPI_Abort(MPI_COMM_WORLD, code);
     return code;
   }
 

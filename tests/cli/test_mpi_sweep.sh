@@ -2,15 +2,14 @@
 # `repose sweep` under mpirun: the sweep of a small chute (lowered until the flow stops, theta_r
 # bisected once, raised until it flows again) on 2 ranks takes the one-process sweep's decisions
 # (the same stages, angles, outcomes and brackets), holds the same per-stage thermo and analysis
-# to reduction rounding and ends with the same particles, bit for bit; stopped by SIGUSR1 through
-# mpirun after some windows, it exits 128 + 10 with one message and resumes on one process to
-# the same output again.
+# to reduction rounding and ends with the same particles, bit for bit. SIGUSR1 sent to one of its
+# ranks only after some windows stops both at one thermo line: the job exits 128 + 10 with one
+# message (no MPI_Abort) and resumes on one process to the same output again.
 #   test_mpi_sweep.sh REPOSE_BINARY MPIEXEC [MPIEXEC_FLAGS...]
 set -euo pipefail
 repose=$1; shift
 mpiexec=("$@")
 tmp=$(mktemp -d)
-source "$(dirname "$0")/signal_when.sh"
 trap 'rm -rf "$tmp"' EXIT
 export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
 sweep=("$(dirname "$0")/small_sweep.toml" --set sweep.bisections=1)
@@ -23,9 +22,18 @@ grep -q "2 MPI ranks" "$tmp/two.log" || { echo "the 2-rank sweep's log does not 
 # Stopped after a few windows of its second stage, resumed on one process.
 "${mpiexec[@]}" -np 2 "$repose" sweep "${sweep[@]}" $(out stop) > "$tmp/stop.log" 2>&1 &
 pid=$!
-signal_when "theta 18.000  window 1 " "$tmp/stop.log" USR1
+# The signal goes to one rank only (as a batch system may deliver it): the other stops with it.
+for _ in $(seq 12000); do grep -q "theta 18.000  window 1 " "$tmp/stop.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+rank=$(pgrep -P $pid -f "repose sweep" | head -1)
+[[ -n $rank ]] || { echo "no rank process under mpirun $pid"; cat "$tmp/stop.log"; exit 1; }
+kill -USR1 "$rank"
+set +e
+wait $pid
+rc=$?
+set -e
 [[ $rc -eq 138 ]] || { echo "SIGUSR1: exit $rc, not 138"; cat "$tmp/stop.log"; exit 1; }
 (( $(grep -c "stopped by SIGUSR1" "$tmp/stop.log") == 1 )) || { echo "not one stop message"; cat "$tmp/stop.log"; exit 1; }
+! grep -q "MPI_ABORT" "$tmp/stop.log" || { echo "a rank aborted the job instead of stopping with the others"; cat "$tmp/stop.log"; exit 1; }
 "$repose" sweep "${sweep[@]}" $(out stop) --resume >> "$tmp/stop.log" 2>&1 || { cat "$tmp/stop.log"; exit 1; }
 grep -q "and [0-9]* windows of the next" "$tmp/stop.log" || { echo "the resume did not continue within a stage"; cat "$tmp/stop.log"; exit 1; }
 /usr/bin/python3 "$(dirname "$0")/same_sweep.py" "$tmp/one.h5" "$tmp/stop.h5" "sweep stopped on 2 ranks, resumed on one process"
