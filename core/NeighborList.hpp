@@ -30,7 +30,8 @@ struct NeighborList {
   double skin = 0.1;
   bool with_history = true;
   int max_neighbors = 24;
-  int builds = 0;
+  int builds = 0;       // builds so far, this run and the runs it continues (the spatial sort's schedule)
+  bool built = false;   // rows exist here: the springs to carry, the rows to migrate (never restored)
 
   View<int**> neigh;                // neigh(i, k): local index of i's k-th neighbour
   View<int*> count;                 // number of neighbours of i (0 for frozen particles)
@@ -63,7 +64,7 @@ struct NeighborList {
     double zlo = 0;
     bin(p, region, xb, zlo);
     // The previous rows become the spare set, whose springs carry_history() reads.
-    const bool have_old = builds > 0 && with_history;
+    const bool have_old = built && with_history;
     std::swap(count, old_count_);
     std::swap(partner, old_partner_);
     std::swap(shear, old_shear_);
@@ -77,6 +78,7 @@ struct NeighborList {
     sort_rows(p);
     if (with_history) carry_history(p, have_old);
     Kokkos::deep_copy(p.x_build, p.x);
+    built = true;
     ++builds;
     Kokkos::Profiling::popRegion();
   }

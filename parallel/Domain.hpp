@@ -30,7 +30,7 @@ class Domain {
 
   // Rebuild, part 1 (after the periodic wrap): particles that left move to their new owners.
   void migrate_particles(Particles<Space>& p, ContactStats<Space>& st, NeighborList<Space>& list) {
-    if (list.builds > 0) timed([&] { migrate(p, st, list, dd_); });
+    if (list.built) timed([&] { migrate(p, st, list, dd_); });
   }
 
   // Rebuild, part 2 (after any reordering): fresh ghosts, then the list over owned particles and ghosts.

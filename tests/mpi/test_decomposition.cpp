@@ -133,12 +133,14 @@ TEST(Decomposition, SlabsAlongYGiveTheSameBits) {
   expect_reference(e->state(), std::to_string(world_size()) + " ranks, grid 1 x " + std::to_string(world_size()));
 }
 
-// Half the run on `first`, a checkpoint file, the other half on `second` (each a communicator or
-// MPI_COMM_NULL for the ranks not in it).
-EngineState run_in_two_halves(MPI_Comm first, MPI_Comm second, const std::string& path) {
+// `split` steps of the run on `first`, a checkpoint file, the rest on `second` (each a
+// communicator or MPI_COMM_NULL for the ranks not in it). as_scene: the rest starts from the state
+// as a state scene does (scene.kind = "state"), which does not know the neighbour builds so far.
+EngineState run_in_two_halves(MPI_Comm first, MPI_Comm second, const std::string& path, long split = steps / 2,
+                              bool as_scene = false) {
   if (first != MPI_COMM_NULL) {
     auto e = make_engine<DefaultSpace>(setup(first), scene().particles);
-    e->run(steps / 2);
+    e->run(split);
     Checkpoint c;
     c.state = e->state();
     c.box = scene().box;
@@ -149,9 +151,10 @@ EngineState run_in_two_halves(MPI_Comm first, MPI_Comm second, const std::string
   MPI_Barrier(MPI_COMM_WORLD);
   EngineState end;
   if (second != MPI_COMM_NULL) {
-    const Checkpoint c = read_checkpoint(path);
+    Checkpoint c = read_checkpoint(path);
+    if (as_scene) c.state.builds = 0;
     auto e = restore_engine<DefaultSpace>(setup(second), c.state);
-    e->run(steps / 2);
+    e->run(steps - split);
     end = e->state();
   }
   // Rank 0 is in both groups below, so it holds the end state.
@@ -169,6 +172,56 @@ TEST(Decomposition, ACheckpointContinuesOnAnotherRankCount) {
   expect_reference(run_in_two_halves(half, MPI_COMM_WORLD, path), "written on " + some + ", continued on " + all);
   if (half != MPI_COMM_NULL) MPI_Comm_free(&half);
   if (world_rank() == 0) std::remove(path.c_str());
+}
+
+// A state with no count of neighbour builds (a state scene's) keeps every spring through its first
+// rebuild, and on several ranks the particles that left a subdomain by then migrate (both were
+// once decided from that count, which lost springs, and under MPI contacts, at the first rebuild).
+// Split early, while the fill still falls fast, so that particles do cross faces by that rebuild.
+TEST(Decomposition, AStateSceneContinuesLikeTheCheckpoint) {
+  MPI_Comm self = world_rank() == 0 ? MPI_COMM_SELF : MPI_COMM_NULL;
+  const std::string path = "decomposition_state_np" + std::to_string(world_size()) + ".h5";
+  expect_reference(run_in_two_halves(self, MPI_COMM_WORLD, path, 300, true),
+                   "written on one process, continued as a state scene on " + std::to_string(world_size()) + " rank(s)");
+  if (world_rank() == 0) std::remove(path.c_str());
+}
+
+// The same, where it bites: the state's build positions shifted by -0.3 along x and y (the same
+// list: every pair keeps its separation), so that at the restart a band of particles has crossed
+// each periodic face since the last build (their build positions at the far end of the box, which
+// another rank owns) and the first rebuild, at the first step, must migrate them; on R ranks as
+// on one process, bit for bit.
+TEST(Decomposition, AStateSceneWhoseParticlesCrossThePeriodicFaceMigrates) {
+  auto first = make_engine<DefaultSpace>(setup(MPI_COMM_NULL), scene().particles);  // every rank, the same bits
+  first->run(3000);  // a dense pile by then
+  EngineState st = first->state();
+  st.builds = 0;
+  HostParticles& p = st.particles;
+  const Box& box = scene().box;
+  int crossed = 0;
+  for (int i = 0; i < p.n; ++i) {
+    bool inside = true;
+    for (int d = 0; d < 2; ++d) inside = inside && p.x(i, d) >= box.lo[d] && p.x(i, d) < box.hi[d];
+    if (!inside) continue;
+    bool wraps = false;
+    for (int d = 0; d < 3; ++d) {
+      p.x_build(i, d) = p.x(i, d) - (d < 2 ? 0.3 : 0.0);
+      if (d < 2 && p.x_build(i, d) < box.lo[d]) { p.x_build(i, d) += box.length(d); wraps = true; }
+    }
+    crossed += wraps;
+  }
+  ASSERT_GE(crossed, 5);
+  std::string diff;
+  auto e = restore_engine<DefaultSpace>(setup(MPI_COMM_WORLD), st);
+  e->run(400);
+  const Bits got = bits_of(e->state());
+  if (world_rank() == 0) {
+    auto one = restore_engine<DefaultSpace>(setup(MPI_COMM_NULL), st);
+    one->run(400);
+    diff = difference(bits_of(one->state()), got);
+    EXPECT_TRUE(diff.empty()) << world_size() << " ranks: " << diff;
+    EXPECT_GE(one->neighbor_builds(), 2);
+  }
 }
 
 // Another instantiation: frictionless Hertz (no history rows to migrate) on a polydisperse chute
