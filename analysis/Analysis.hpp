@@ -24,9 +24,12 @@ class AnalysisStage {
   virtual void sample(Engine& engine) = 0;
   virtual void write(Hdf5File& out) = 0;
   virtual std::string describe() const = 0;
-  // Per observer (name, bytes per flowing particle once full; see Observer::bytes_per_particle).
+  // Per observer (name, bytes per flowing particle once full, this rank's share under MPI; see
+  // Observer::bytes_per_particle).
   virtual std::vector<std::pair<std::string, std::size_t>> memory() const = 0;
   virtual std::string xdmf(const std::string& h5name) const = 0;  // the observers' XDMF grids
+  // Collective under MPI: every rank calls it before rank 0 saves (Observer::collect).
+  virtual void collect() = 0;
   // Every observer's state into a checkpoint (/analysis_state/NAME), and back.
   virtual void save(Hdf5File& out) const = 0;
   virtual void load(const Hdf5Reader& in) = 0;
@@ -35,8 +38,9 @@ class AnalysisStage {
   virtual std::vector<std::pair<std::string, double>> timings() const = 0;
 };
 
-// "correlator memory per flowing particle: NAME B + ... = TOTAL B" (observers holding none left out).
-std::string memory_line(const std::vector<std::pair<std::string, std::size_t>>& memory);
+// "correlator memory per flowing particle: NAME B + ... = TOTAL B" (observers holding none left
+// out); on `ranks` > 1 MPI ranks it names rank 0's share.
+std::string memory_line(const std::vector<std::pair<std::string, std::size_t>>& memory, int ranks = 1);
 
 // The stage for an engine made by make_engine<Space>: same execution space, same memory.
 template <class Space>

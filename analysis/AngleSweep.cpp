@@ -82,7 +82,7 @@ void stop_if_asked(const RunConfig& c, const std::string& where) {
 class StageRunner {
  public:
   // Called after every window that does not end its stage, to checkpoint the stage there.
-  using WindowDone = std::function<void(const StagePartial&, const Engine&, const AnalysisStage&)>;
+  using WindowDone = std::function<void(const StagePartial&, const Engine&, AnalysisStage&)>;
 
   StageRunner(const RunConfig& c, std::ostream& log) : c_(c), s_(c.sweep), log_(log) {}
 
@@ -210,7 +210,8 @@ struct Progress {
 };
 
 // analysis: the running stage's observers, saved with a mid-stage checkpoint.
-void save(const RunConfig& c, const Scene& scene, const Progress& p, const AnalysisStage* analysis = nullptr) {
+void save(const RunConfig& c, const Scene& scene, const Progress& p, AnalysisStage* analysis = nullptr) {
+  if (analysis) analysis->collect();  // collective: before the other ranks leave
   if (!root()) return;
   Checkpoint ck;
   ck.state = p.current;
@@ -271,7 +272,7 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
   SweepResult& r = p.result;
   const int k = int(p.stages.size());
   const StagePartial resumed = p.stage;
-  const auto checkpoint = [&](const StagePartial& part, const Engine& engine, const AnalysisStage& analysis) {
+  const auto checkpoint = [&](const StagePartial& part, const Engine& engine, AnalysisStage& analysis) {
     p.stage = part;
     p.current = engine.state();
     save(c, scene, p, &analysis);

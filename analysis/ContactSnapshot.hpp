@@ -31,6 +31,11 @@ struct ContactSnapshot {
 
   template <class Space>
   static ContactSnapshot gather(const SampleView<Space>& s) {
+    return gather(s, [](std::int64_t) { return true; });
+  }
+  // Only the contacts whose lower gid passes keep(gid) (a rank's share under MPI).
+  template <class Space, class Keep>
+  static ContactSnapshot gather(const SampleView<Space>& s, Keep keep) {
     using Kokkos::HostSpace;
     const auto count = Kokkos::create_mirror_view_and_copy(HostSpace(), s.list.count);
     const auto neigh = Kokkos::create_mirror_view_and_copy(HostSpace(), s.list.neigh);
@@ -42,6 +47,7 @@ struct ContactSnapshot {
       for (int k = 0; k < count(i); ++k) {
         if (pf(i, k, 4) == 0.0) continue;
         const int j = neigh(i, k);
+        if (!keep(std::min(gid(i), gid(j)))) continue;
         const double sign = gid(i) < gid(j) ? 1.0 : -1.0;  // i's force, turned onto the lower gid
         Vec3 del{x(i, 0) - x(j, 0), x(i, 1) - x(j, 1), x(i, 2) - x(j, 2)};
         s.box.minimum_image(del);

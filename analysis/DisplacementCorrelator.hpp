@@ -19,6 +19,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
 #include "core/ViewIO.hpp"
+#include "parallel/RankShare.hpp"
 
 namespace repose {
 
@@ -33,22 +34,29 @@ class DisplacementCorrelator {
   using memory_space = typename Space::memory_space;
   using Signal = Kokkos::View<double**, memory_space>;  // (item, component) at one sample
 
-  DisplacementCorrelator(const MultipleTauSpec& spec, int items, int components, double dt_sample)
-      : schedule_(spec), items_(items), comps_(components), dt_sample_(dt_sample),
-        recent_("store_recent", items, components, spec.points),
-        older_("store_older", items, components, spec.levels - 1, spec.points - spec.points / spec.combine),
-        velocity_("store_velocity", items, components, spec.points),
+  // `share`: this rank's items of all those averaged over (parallel/RankShare.hpp).
+  DisplacementCorrelator(const MultipleTauSpec& spec, const IdBlock& share, int components, double dt_sample)
+      : schedule_(spec), share_(share), items_(share.items), comps_(components), dt_sample_(dt_sample),
+        recent_("store_recent", items_, components, spec.points),
+        older_("store_older", items_, components, spec.levels - 1, spec.points - spec.points / spec.combine),
+        velocity_("store_velocity", items_, components, spec.points),
         msd_(components, schedule_.slots()), vacf_(components, schedule_.slots()) {}
+  DisplacementCorrelator(const MultipleTauSpec& spec, int items, int components, double dt_sample)
+      : DisplacementCorrelator(spec, IdBlock::whole(items), components, dt_sample) {}
 
   const MultipleTauSchedule& schedule() const { return schedule_; }
-  std::size_t bytes_per_item() const { return sizeof(float) * (recent_.size() + older_.size() + velocity_.size()) / items_; }
+  std::size_t bytes_per_item() const {
+    const auto& s = schedule_.spec();
+    return sizeof(float) * comps_ * (2 * s.points + (s.levels - 1) * (s.points - s.points / s.combine));
+  }
 
   void push(const Signal& displacement, const Signal& velocity) {
     Kokkos::Profiling::pushRegion("repose::DisplacementCorrelator::push");
     const StoreLayout st = schedule_.layout();
     store(st, displacement, velocity);
     const auto tasks = due(st);
-    const auto out = reduce(st, tasks);
+    auto out = reduce(st, tasks);
+    sum_over(out, share_.ranks);
     for (std::size_t t = 0; t < tasks.size(); ++t) {
       LagSums& sums = tasks[t].readout == 0 ? msd_ : vacf_;
       sums.add(tasks[t].level * st.p + tasks[t].slot, [&](int c) { return out[t * comps_ + c]; });
@@ -58,29 +66,43 @@ class DisplacementCorrelator {
   }
 
   std::vector<long> msd_lags() const { return collect<long>(msd_, 1, [&](int l, int j, int) { return schedule_.lag(l, j); }); }
-  std::vector<double> msd(int c) const { return collect<double>(msd_, 1, [&](int, int, int s) { return msd_.mean(c, s, items_); }); }
+  std::vector<double> msd(int c) const { return collect<double>(msd_, 1, [&](int, int, int s) { return msd_.mean(c, s, share_.total); }); }
   std::vector<double> msd_origins() const { return collect<double>(msd_, 1, [&](int, int, int s) { return double(msd_.count(s)); }); }
   std::vector<long> vacf_lags() const { return collect<long>(vacf_, 2, [&](int l, int j, int) { return schedule_.lag(l, j); }); }
   std::vector<double> vacf(int c) const {
     return collect<double>(vacf_, 2, [&](int l, int, int s) {
       const double block = l == 0 ? 1.0 : schedule_.stride(l) * dt_sample_;  // displacement -> velocity
-      return vacf_.mean(c, s, items_) / (block * block);
+      return vacf_.mean(c, s, share_.total) / (block * block);
     });
   }
   std::vector<double> vacf_origins() const { return collect<double>(vacf_, 2, [&](int, int, int s) { return double(vacf_.count(s)); }); }
 
+  // Collective under MPI (every rank, before save() on rank 0): every rank's rows of the store,
+  // in id order, onto rank 0.
+  void collect() {
+    if (share_.ranks.size > 1) whole_ = WholeStore{gather_to_root(to_vector(recent_), share_.ranks),
+                                         gather_to_root(to_vector(older_), share_.ranks),
+                                         gather_to_root(to_vector(velocity_), share_.ranks)};
+  }
   void save(Hdf5File& out, const std::string& g) const {
-    out.write(g + "/recent", to_vector(recent_), shape_of(recent_));
-    out.write(g + "/older", to_vector(older_), shape_of(older_));
-    out.write(g + "/velocity", to_vector(velocity_), shape_of(velocity_));
+    const bool shared = share_.ranks.size > 1;
+    out.write(g + "/recent", shared ? whole_.recent : to_vector(recent_), whole_shape(recent_));
+    out.write(g + "/older", shared ? whole_.older : to_vector(older_), whole_shape(older_));
+    out.write(g + "/velocity", shared ? whole_.velocity : to_vector(velocity_), whole_shape(velocity_));
     msd_.save(out, g + "/msd");
     vacf_.save(out, g + "/vacf");
     out.write(g + "/samples", std::vector<std::int64_t>{schedule_.samples()}, {1});
+    whole_ = {};  // released once written
   }
+  // Every rank reads its rows (a checkpoint written on any number of ranks).
   void load(const Hdf5Reader& in, const std::string& g) {
-    from_vector(recent_, in.doubles(g + "/recent"), in.path() + ": " + g + "/recent");
-    from_vector(older_, in.doubles(g + "/older"), in.path() + ": " + g + "/older");
-    from_vector(velocity_, in.doubles(g + "/velocity"), in.path() + ": " + g + "/velocity");
+    const auto rows = [&](const auto& view, const std::string& name) {
+      const std::string what = in.path() + ": " + g + name;
+      from_vector(view, block_rows(in.doubles(g + name), share_, what), what);
+    };
+    rows(recent_, "/recent");
+    rows(older_, "/older");
+    rows(velocity_, "/velocity");
     msd_.load(in, g + "/msd");
     vacf_.load(in, g + "/vacf");
     schedule_.restore(in.integers(g + "/samples").at(0));
@@ -174,13 +196,24 @@ class DisplacementCorrelator {
     return out;
   }
 
+  // The shape of a store View with every rank's items.
+  template <class View>
+  std::vector<hsize_t> whole_shape(const View& v) const {
+    auto shape = shape_of(v);
+    shape[0] = hsize_t(share_.total);
+    return shape;
+  }
+
   MultipleTauSchedule schedule_;
+  IdBlock share_;
   int items_, comps_;
   double dt_sample_;
   Kokkos::View<float***, memory_space> recent_;   // level 0: the last p displacements (item, component, slot)
   Kokkos::View<float****, memory_space> older_;   // levels >= 1: their p - p/m older values
   Kokkos::View<float***, memory_space> velocity_; // the last p sampled velocities
-  LagSums msd_, vacf_;                            // (component, level * p + slot)
+  LagSums msd_, vacf_;                            // (component, level * p + slot), summed over the ranks
+  struct WholeStore { std::vector<double> recent, older, velocity; };
+  mutable WholeStore whole_;  // under MPI: collect()'s rows of every rank (on rank 0)
 };
 
 }  // namespace repose

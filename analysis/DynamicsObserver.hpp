@@ -23,15 +23,17 @@ class DynamicsObserver final : public Observer<Space> {
   using memory_space = typename Space::memory_space;
 
   DynamicsObserver(const AnalysisSpec& spec, const SampleView<Space>& first, double dt)
-      : every_(spec.correlate_every), dt_sample_(spec.correlate_every * dt), index_(first.p),
+      : every_(spec.correlate_every), dt_sample_(spec.correlate_every * dt), index_(first.p, first.ranks),
         bins_(DepthBins::covering(first.p, spec.bin_width)),
-        corr_(spec.displacement, index_.items, 3, dt_sample_),
-        origin_("msd_origin", index_.items, 3), msd_signal_("msd_signal", index_.items, 3),
-        vacf_signal_("vacf_signal", index_.items, 3), flow_("bin_flow", bins_.count, 2) {}
+        corr_(spec.displacement, index_.block, 3, dt_sample_),
+        origin_("msd_origin", index_.items(), 3), msd_signal_("msd_signal", index_.items(), 3),
+        vacf_signal_("vacf_signal", index_.items(), 3), flow_("bin_flow", bins_.count, 2) {}
 
   int every() const override { return every_; }
+  // This rank's share: all of it on one process.
   std::size_t bytes_per_particle() const override {
-    return corr_.bytes_per_item() + sizeof(double) * 3;  // + origins, non-affine x
+    const IdBlock& b = index_.block;
+    return b.total ? (corr_.bytes_per_item() + sizeof(double) * 3) * b.items / b.total : 0;  // + origins, non-affine x
   }
   std::string name() const override { return "msd+vacf"; }
   bool reads_contacts() const override { return false; }
@@ -39,8 +41,8 @@ class DynamicsObserver final : public Observer<Space> {
     const auto& schedule = corr_.schedule();
     const auto& spec = schedule.spec();
     std::ostringstream o;
-    o << "MSD (x non-affine, y, z) and C(t) (v_x - u_x(z), v_y, v_z) of " << index_.items << " flowing particles every "
-      << every_ << " steps; multiple-tau p = " << spec.points << ", m = " << spec.combine << ", " << spec.levels
+    o << "MSD (x non-affine, y, z) and C(t) (v_x - u_x(z), v_y, v_z) of " << index_.block.total << " flowing particles every "
+      << every_ << " steps" << describe_share(index_.block) << "; multiple-tau p = " << spec.points << ", m = " << spec.combine << ", " << spec.levels
       << " levels (longest lag " << schedule.lag(spec.levels - 1, spec.points - 1) * dt_sample_
       << "), decimated displacements, C(t) beyond lag p from block displacements; u_x(z) in bins of " << bins_.width;
     return o.str();
@@ -58,15 +60,22 @@ class DynamicsObserver final : public Observer<Space> {
   const DisplacementCorrelator<Space>& correlator() const { return corr_; }
   const DepthBins& bins() const { return bins_; }
 
+  void collect() override {
+    corr_.collect();
+    if (index_.block.ranks.size > 1) whole_origin_ = gather_to_root(to_vector(origin_), index_.block.ranks);
+  }
   void save(Hdf5File& out, const std::string& g) const override {
     corr_.save(out, g + "/dynamics");
-    out.write(g + "/origin", to_vector(origin_), shape_of(origin_));
+    out.write(g + "/origin", index_.block.ranks.size > 1 ? whole_origin_ : to_vector(origin_),
+              {hsize_t(index_.block.total), 3});
+    whole_origin_ = {};
     out.write(g + "/bins", bins_.as_vector(), {3});
     out.write(g + "/samples", std::vector<std::int64_t>{samples_}, {1});
   }
   void load(const Hdf5Reader& in, const std::string& g) override {
     corr_.load(in, g + "/dynamics");
-    from_vector(origin_, in.doubles(g + "/origin"), in.path() + ": " + g + "/origin");
+    const std::string what = in.path() + ": " + g + "/origin";
+    from_vector(origin_, block_rows(in.doubles(g + "/origin"), index_.block, what), what);
     bins_ = DepthBins::from_vector(in.doubles(g + "/bins"));
     flow_ = decltype(flow_)("bin_flow", bins_.count, 2);
     samples_ = in.integers(g + "/samples").at(0);
@@ -137,6 +146,7 @@ class DynamicsObserver final : public Observer<Space> {
   DepthBins bins_;
   DisplacementCorrelator<Space> corr_;
   Kokkos::View<double**, memory_space> origin_;  // (item, [x non-affine so far, y0, z0])
+  mutable std::vector<double> whole_origin_;     // under MPI: collect()'s origins of every rank (on rank 0)
   Kokkos::View<double**, memory_space> msd_signal_, vacf_signal_;
   Kokkos::View<double**, memory_space> flow_;    // (bin, [mass, x-momentum])
   long samples_ = 0;

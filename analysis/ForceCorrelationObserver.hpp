@@ -8,6 +8,7 @@
 
 #include "analysis/AnalysisSpec.hpp"
 #include "analysis/ContactSnapshot.hpp"
+#include "analysis/ItemIndex.hpp"
 #include "analysis/Observer.hpp"
 #include "analysis/PairCorrelator.hpp"
 
@@ -16,10 +17,12 @@ namespace repose {
 template <class Space>
 class ForceCorrelationObserver final : public Observer<Space> {
  public:
-  ForceCorrelationObserver(const AnalysisSpec& spec, double dt, int n_flowing)
-      : every_(spec.force_every), dt_sample_(spec.force_every * dt), n_flowing_(n_flowing), corr_(spec.force) {}
+  ForceCorrelationObserver(const AnalysisSpec& spec, const SampleView<Space>& first, double dt, int n_flowing)
+      : every_(spec.force_every), dt_sample_(spec.force_every * dt), n_flowing_(n_flowing),
+        share_(IdBlock::of(flowing_ids(first.p), first.ranks)), corr_(spec.force, share_) {}
 
   int every() const override { return every_; }
+  // This rank's share: all of it on one process.
   std::size_t bytes_per_particle() const override { return n_flowing_ ? corr_.bytes_when_full() / n_flowing_ : 0; }
   std::string name() const override { return "force_correlation"; }
   std::string describe() const override {
@@ -27,13 +30,14 @@ class ForceCorrelationObserver final : public Observer<Space> {
     const auto& s = corr_.schedule().spec();
     o << "F(t) of the total and normal contact forces, pair-resolved, every " << every_ << " steps; multiple-tau p = "
       << s.points << ", m = " << s.combine << ", " << s.levels << " levels, decimated: " << corr_.schedule().stored()
-      << " contact lists of 20 bytes per contact (host)";
+      << " contact lists of 20 bytes per contact (host)" << describe_share(share_);
     return o.str();
   }
 
   void sample(const SampleView<Space>& s) override {
     Kokkos::Profiling::pushRegion("repose::ForceCorrelationObserver");
-    const ContactSnapshot snap = ContactSnapshot::gather(s);
+    const IdBlock share = share_;
+    const ContactSnapshot snap = ContactSnapshot::gather(s, [share](std::int64_t lower) { return share.owns(lower); });
     std::vector<std::uint64_t> keys;
     std::vector<std::array<double, PairCorrelator::width>> forces;
     keys.reserve(snap.contacts.size());
@@ -42,11 +46,12 @@ class ForceCorrelationObserver final : public Observer<Space> {
       keys.push_back(c.key);
       forces.push_back({c.force[0], c.force[1], c.force[2], c.normal_force[0], c.normal_force[1], c.normal_force[2]});
     }
-    corr_.push(PairCorrelator::Sample::quantised(std::move(keys), forces));
+    corr_.push(PairCorrelator::Sample::quantised(std::move(keys), forces, share_.ranks));
     Kokkos::Profiling::popRegion();
   }
 
   const PairCorrelator& correlator() const { return corr_; }
+  void collect() override { corr_.collect(); }
   void save(Hdf5File& out, const std::string& g) const override { corr_.save(out, g); }
   void load(const Hdf5Reader& in, const std::string& g) override { corr_.load(in, g); }
 
@@ -64,6 +69,7 @@ class ForceCorrelationObserver final : public Observer<Space> {
   int every_;
   double dt_sample_;
   int n_flowing_;
+  IdBlock share_;  // the ids whose contacts this rank correlates
   PairCorrelator corr_;
 };
 

@@ -15,10 +15,10 @@
 
 namespace repose {
 
-std::string memory_line(const std::vector<std::pair<std::string, std::size_t>>& memory) {
+std::string memory_line(const std::vector<std::pair<std::string, std::size_t>>& memory, int ranks) {
   std::ostringstream s;
   std::size_t total = 0;
-  s << "correlator memory per flowing particle:";
+  s << "correlator memory per flowing particle" << (ranks > 1 ? " of the scene, held by rank 0 of " + std::to_string(ranks) : "") << ":";
   for (const auto& [name, bytes] : memory)
     if (bytes > 0) { s << (total ? " + " : " ") << name << " " << bytes << " B"; total += bytes; }
   s << " = " << total << " B";
@@ -33,9 +33,10 @@ class ObserverSet final : public AnalysisStage {
   ObserverSet(const AnalysisSpec& spec, Engine& engine) {
     if (!spec.enabled) return;
     const SampleView<Space> first = source(engine).sample_view();
+    ranks_ = first.ranks.size;
     const double dt = engine.setup().dt;
     if (spec.correlate_every > 0) add(std::make_unique<DynamicsObserver<Space>>(spec, first, dt));
-    if (spec.force_every > 0) add(std::make_unique<ForceCorrelationObserver<Space>>(spec, dt, engine.thermo().n_flowing));
+    if (spec.force_every > 0) add(std::make_unique<ForceCorrelationObserver<Space>>(spec, first, dt, engine.thermo().n_flowing));
     if (spec.pf_every > 0) add(std::make_unique<ForceDistributionObserver<Space>>(spec));
     if (spec.profile_every > 0) add(std::make_unique<ProfileObserver<Space>>(spec, first));
     if (spec.network_every > 0) add(std::make_unique<NetworkObserver<Space>>(spec.network_every, dt));
@@ -72,6 +73,9 @@ class ObserverSet final : public AnalysisStage {
   void write(Hdf5File& out) override {
     for (auto& o : observers_) o->write(out);
   }
+  void collect() override {
+    for (auto& o : observers_) o->collect();
+  }
   void save(Hdf5File& out) const override {
     for (const auto& o : observers_) o->save(out, "/analysis_state/" + o->name());
   }
@@ -88,7 +92,7 @@ class ObserverSet final : public AnalysisStage {
     s << "analysis:";
     if (observers_.empty()) s << " off";
     for (const auto& o : observers_) s << "\n  " << o->describe();
-    if (!observers_.empty()) s << "\n  " << memory_line(memory());
+    if (!observers_.empty()) s << "\n  " << memory_line(memory(), ranks_);
     return s.str();
   }
   std::string xdmf(const std::string& h5name) const override {
@@ -115,6 +119,7 @@ class ObserverSet final : public AnalysisStage {
   std::vector<std::unique_ptr<Observer<Space>>> observers_;
   std::vector<double> seconds_;
   double view_seconds_ = 0;  // getting the sample: about nothing on one process, a gather under MPI
+  int ranks_ = 1;            // that share the samples
 };
 
 }  // namespace

@@ -8,7 +8,8 @@
 namespace repose {
 
 PairCorrelator::Sample PairCorrelator::Sample::quantised(std::vector<std::uint64_t> keys,
-                                                         const std::vector<std::array<double, width>>& forces) {
+                                                         const std::vector<std::array<double, width>>& forces,
+                                                         const RankGroup& ranks) {
   Sample s;
   s.key = std::move(keys);
   s.value.resize(forces.size());
@@ -16,6 +17,7 @@ PairCorrelator::Sample PairCorrelator::Sample::quantised(std::vector<std::uint64
     double largest = 0;
     for (const auto& f : forces)
       for (int d = 3 * part; d < 3 * part + 3; ++d) largest = std::max(largest, std::abs(f[d]));
+    largest = max_over(largest, ranks);
     if (largest > 0) s.unit[part] = largest / 32767;
     for (std::size_t c = 0; c < forces.size(); ++c)
       for (int d = 3 * part; d < 3 * part + 3; ++d) s.value[c][d] = std::int16_t(std::lround(forces[c][d] / s.unit[part]));
@@ -23,7 +25,7 @@ PairCorrelator::Sample PairCorrelator::Sample::quantised(std::vector<std::uint64
   return s;
 }
 
-double PairCorrelator::dot(const Sample& a, const Sample& b, int part) {
+std::int64_t PairCorrelator::dot(const Sample& a, const Sample& b, int part) {
   std::int64_t s = 0;  // exact: at most 2^31 per product
   std::size_t i = 0, j = 0;
   while (i < a.key.size() && j < b.key.size()) {
@@ -34,7 +36,7 @@ double PairCorrelator::dot(const Sample& a, const Sample& b, int part) {
       ++i, ++j;
     }
   }
-  return double(s) * a.unit[part] * b.unit[part];
+  return s;
 }
 
 // The sample enters level 0; each fed level passes the list leaving its window up one level.
@@ -43,11 +45,19 @@ void PairCorrelator::push(Sample s) {
   Sample carry = std::exchange(store_[at(st, 0, st.entry0())], std::move(s));
   for (int l = 1; l < st.fed; ++l) std::swap(store_[at(st, l, st.entry(l))], carry);
   const Sample& now = store_[at(st, 0, st.entry0())];
-  for (const auto& [level, j] : schedule_.due(st)) {
-    int l = level;
-    const int slot = st.find(l, j);
-    const Sample& then = store_[at(st, l, slot)];
-    sums_.add(level * st.p + j, [&](int part) { return dot(now, then, part); });
+  const auto then = [&](int level, int j) -> const Sample& {  // V_level[newest - j]
+    const int slot = st.find(level, j);  // (moves to the level that holds it)
+    return store_[at(st, level, slot)];
+  };
+  const auto due = schedule_.due(st);
+  std::vector<std::int64_t> dots;  // (lag due, part), summed exactly over the ranks
+  for (const auto& [l, j] : due)
+    for (int part = 0; part < 2; ++part) dots.push_back(dot(now, then(l, j), part));
+  sum_over(dots, share_.ranks);
+  for (std::size_t k = 0; k < due.size(); ++k) {
+    const auto [l, j] = due[k];
+    const Sample& old = then(l, j);
+    sums_.add(l * st.p + j, [&](int part) { return double(dots[2 * k + part]) * now.unit[part] * old.unit[part]; });
   }
   schedule_.advance();
 }
@@ -77,11 +87,39 @@ std::vector<double> PairCorrelator::origins() const {
   return out;
 }
 
-// The stored lists concatenated, with their lengths.
+// Every rank's lists, flattened (lengths, keys, values), onto rank 0: there list k is every
+// rank's list k concatenated in rank order, i.e. in key order.
+void PairCorrelator::collect() {
+  if (share_.ranks.size == 1) return;
+  std::vector<std::int64_t> lengths;
+  std::vector<std::uint64_t> keys;
+  std::vector<std::array<std::int16_t, width>> values;
+  for (const Sample& s : store_) {
+    lengths.push_back(std::int64_t(s.key.size()));
+    keys.insert(keys.end(), s.key.begin(), s.key.end());
+    values.insert(values.end(), s.value.begin(), s.value.end());
+  }
+  const auto all_lengths = gather_to_root(lengths, share_.ranks);
+  const auto all_keys = gather_to_root(keys, share_.ranks);
+  const auto all_values = gather_to_root(values, share_.ranks);
+  if (share_.ranks.rank != 0) return;
+  whole_.assign(store_.size(), Sample{});
+  std::size_t from = 0, n = 0;
+  for (int r = 0; r < share_.ranks.size; ++r)
+    for (Sample& w : whole_) {
+      const auto len = std::ptrdiff_t(all_lengths[n++]);
+      w.key.insert(w.key.end(), all_keys.begin() + std::ptrdiff_t(from), all_keys.begin() + std::ptrdiff_t(from) + len);
+      w.value.insert(w.value.end(), all_values.begin() + std::ptrdiff_t(from), all_values.begin() + std::ptrdiff_t(from) + len);
+      from += std::size_t(len);
+    }
+  for (std::size_t k = 0; k < store_.size(); ++k) std::copy(store_[k].unit, store_[k].unit + 2, whole_[k].unit);
+}
+
+// The stored lists (of every rank) concatenated, with their lengths.
 void PairCorrelator::save(Hdf5File& out, const std::string& g) const {
   std::vector<std::int64_t> lengths, keys, values;
   std::vector<double> units;
-  for (const Sample& s : store_) {
+  for (const Sample& s : share_.ranks.size > 1 ? whole_ : store_) {
     lengths.push_back(std::int64_t(s.key.size()));
     keys.insert(keys.end(), s.key.begin(), s.key.end());
     for (const auto& v : s.value) values.insert(values.end(), v.begin(), v.end());
@@ -93,8 +131,10 @@ void PairCorrelator::save(Hdf5File& out, const std::string& g) const {
   out.write(g + "/units", units, {hsize_t(store_.size()), 2});
   sums_.save(out, g);
   out.write(g + "/samples", std::vector<std::int64_t>{schedule_.samples()}, {1});
+  whole_.clear();  // released once written
 }
 
+// Every rank keeps the contacts of its share (a checkpoint written on any number of ranks).
 void PairCorrelator::load(const Hdf5Reader& in, const std::string& g) {
   const auto lengths = in.integers(g + "/lengths"), keys = in.integers(g + "/keys");
   const auto values = in.integers(g + "/values");
@@ -106,10 +146,15 @@ void PairCorrelator::load(const Hdf5Reader& in, const std::string& g) {
   for (Sample& s : store_) {
     const std::size_t len = std::size_t(lengths[n++]);
     if (from + len > keys.size()) throw std::runtime_error(in.path() + ": " + g + " is inconsistent");
-    s.key.assign(keys.begin() + from, keys.begin() + from + len);
-    s.value.resize(len);
-    for (std::size_t c = 0; c < len; ++c)
-      for (int d = 0; d < width; ++d) s.value[c][d] = std::int16_t(values[(from + c) * width + d]);
+    s.key.clear();
+    s.value.clear();
+    for (std::size_t c = from; c < from + len; ++c) {
+      if (!share_.owns(std::int64_t(std::uint64_t(keys[c]) >> 32))) continue;
+      s.key.push_back(std::uint64_t(keys[c]));
+      std::array<std::int16_t, width> v;
+      for (int d = 0; d < width; ++d) v[std::size_t(d)] = std::int16_t(values[c * width + std::size_t(d)]);
+      s.value.push_back(v);
+    }
     s.unit[0] = units[2 * (n - 1)];
     s.unit[1] = units[2 * (n - 1) + 1];
     from += len;

@@ -8,6 +8,9 @@
 // 16-bit integers in units of the list's largest component / 32767 (each force is rounded by at
 // most 1.5e-5 of the list's largest; the products are summed exactly in 64-bit integers and
 // scaled in double precision: F(t) is exact to ~1e-5 of F(0)).
+// Under MPI each rank keeps the contacts of its share of the ids (a contact goes with its lower
+// id; parallel/RankShare.hpp) with units agreed over the ranks, so the integer sums, added over
+// the ranks, are those of one process: F(t) is the same to the last bit on any number of ranks.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -16,6 +19,7 @@
 #include "analysis/MultipleTauSchedule.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
+#include "parallel/RankShare.hpp"
 
 namespace repose {
 
@@ -26,13 +30,16 @@ class PairCorrelator {
     std::vector<std::uint64_t> key;
     std::vector<std::array<std::int16_t, width>> value;
     double unit[2] = {1, 1};  // force per integer step, total and normal part
-    // keys sorted ascending; forces[c] = total force (3) then normal force (3) of contact c.
-    static Sample quantised(std::vector<std::uint64_t> keys, const std::vector<std::array<double, width>>& forces);
+    // keys sorted ascending; forces[c] = total force (3) then normal force (3) of contact c; the
+    // units from the largest component on any rank of `ranks`.
+    static Sample quantised(std::vector<std::uint64_t> keys, const std::vector<std::array<double, width>>& forces,
+                            const RankGroup& ranks = {});
     std::size_t bytes() const { return key.size() * (sizeof(std::uint64_t) + sizeof(std::int16_t) * width) + sizeof(unit); }
   };
 
-  explicit PairCorrelator(const MultipleTauSpec& spec)
-      : schedule_(spec), store_(std::size_t(schedule_.stored())), sums_(2, schedule_.slots()) {}
+  // `share`: the ids whose contacts this rank keeps (default: all, one process).
+  explicit PairCorrelator(const MultipleTauSpec& spec, const IdBlock& share = {})
+      : schedule_(spec), share_(share), store_(std::size_t(schedule_.stored())), sums_(2, schedule_.slots()) {}
 
   void push(Sample s);
   const MultipleTauSchedule& schedule() const { return schedule_; }
@@ -44,17 +51,21 @@ class PairCorrelator {
   std::size_t bytes() const;
   // bytes() once every list of the store is held, each the mean size of those held so far.
   std::size_t bytes_when_full() const;
+  // Collective under MPI (every rank, before save() on rank 0): every rank's lists onto rank 0.
+  void collect();
   void save(Hdf5File& out, const std::string& group) const;
   void load(const Hdf5Reader& in, const std::string& group);
 
  private:
-  static double dot(const Sample& a, const Sample& b, int part);
+  static std::int64_t dot(const Sample& a, const Sample& b, int part);
   // Index in store_ of level l's slot: level 0 first (p slots), then q per level.
   static std::size_t at(const StoreLayout& st, int l, int slot) { return l == 0 ? slot : st.p + std::size_t(l - 1) * st.q + slot; }
 
   MultipleTauSchedule schedule_;
-  std::vector<Sample> store_;  // the compact store's lists
-  LagSums sums_;               // (part, level * p + slot)
+  IdBlock share_;
+  std::vector<Sample> store_;          // the compact store's lists
+  LagSums sums_;                       // (part, level * p + slot), summed over the ranks
+  mutable std::vector<Sample> whole_;  // under MPI: collect()'s lists of every rank (on rank 0)
 };
 
 }  // namespace repose

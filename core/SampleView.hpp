@@ -7,6 +7,7 @@
 #include "core/ContactLoop.hpp"
 #include "core/NeighborList.hpp"
 #include "core/Particles.hpp"
+#include "parallel/RankShare.hpp"
 #include "physics/Gravity.hpp"
 
 namespace repose {
@@ -20,6 +21,7 @@ struct SampleView {
   Gravity gravity;
   long step = 0;
   double time = 0;
+  RankGroup ranks;  // under MPI: every rank holding this (whole) sample, for observers that share it out
 };
 
 template <class Space>

@@ -295,6 +295,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
       const int stop = agreed_stop_signal();
       if ((c.checkpoint_every > 0 && done % c.checkpoint_every == 0) || done == c.steps || stop) {
         ck.state = engine.state();
+        analysis.collect();
         if (root) write_checkpoint(c.checkpoint, ck, [&](Hdf5File& f) { analysis.save(f); });
       }
       if (stop && done != c.steps)
@@ -305,7 +306,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
     }
     summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!analysis.timings().empty())
-      log << timing_line(analysis, summary.wall_seconds) << "\n" << memory_line(analysis.memory()) << "\n";
+      log << timing_line(analysis, summary.wall_seconds) << "\n" << memory_line(analysis.memory(), mpi_world().size) << "\n";
     summary.particle_steps_per_second = engine.thermo().n_flowing * double(c.steps - first) / std::max(summary.wall_seconds, 1e-9);
     summary.n_particles = n_particles;
     write_final(out, engine.owned_particles(), frames.rows());

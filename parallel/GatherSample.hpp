@@ -2,9 +2,10 @@
 // Under MPI the analysis stage sees the whole scene on every rank: every rank's particles, their
 // neighbour rows (partners renumbered into the gathered order) and the contact forces the last
 // step recorded, gathered from all ranks in rank order. Each rank then runs the same observers on
-// the same data, so their results (and the collective writes of them) agree; rank 0's are written.
-// O(N) memory and work per rank and sample: fine to about 10^6 particles; beyond that the
-// observers should reduce across ranks instead (docs/scaling.md).
+// the same data, or each its share of it (parallel/RankShare.hpp) with every sum taken over the
+// ranks, so their results (and the collective writes of them) agree; rank 0's are written.
+// The gather itself is O(N) memory and work per rank and sample: fine to about 10^6 particles;
+// beyond that each rank should receive its share only (docs/scaling.md).
 #include <mpi.h>
 
 #include <Kokkos_Core.hpp>
@@ -38,6 +39,9 @@ class SampleGather {
       all_counts_.assign(std::size_t(all_.n), 0);
     }
     SampleView<Space> out = local;
+    out.ranks.comm = comm;
+    MPI_Comm_rank(comm, &out.ranks.rank);
+    MPI_Comm_size(comm, &out.ranks.size);
     deep_copy_particles(gathered_, all_);
     out.p = gathered_;
     fill_rows(out);

@@ -2,7 +2,8 @@
 # `repose run` under mpirun: a chute on 2 ranks writes one output file (parallel HDF5, each rank
 # its own particles) whose particle frames and final particles are bitwise those of the same run
 # on one process, and whose in-situ analysis results (every /analysis dataset) agree with it to
-# reduction rounding (relative 1e-9); its checkpoint, written on 2 ranks, continues on
+# reduction rounding (relative 1e-9; F(t) bit for bit), its MSD, C(t) and F(t) stores shared out
+# over the ranks (rank 0 holding half); its checkpoint, written on 2 ranks, continues on
 # one process (and one written on one process continues on 3 ranks) to the same end, bit for bit;
 # stopped by SIGUSR1 through mpirun, it checkpoints on every rank at one step and resumes; the
 # 2-rank log times the sample gather.
@@ -36,6 +37,10 @@ export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set output.file=\"$tmp/two.h5\" > "$tmp/two.log" 2>&1 || { cat "$tmp/two.log"; exit 1; }
 grep -q "2 MPI ranks" "$tmp/two.log" || { echo "the 2-rank log does not name its decomposition"; cat "$tmp/two.log"; exit 1; }
 grep -q "analysis time:.* gather [0-9.]* s;" "$tmp/two.log" || { echo "the 2-rank log does not time the sample gather"; cat "$tmp/two.log"; exit 1; }
+(( $(grep -c "shared out over 2 MPI ranks by particle id" "$tmp/two.log") == 2 )) || { echo "MSD, C(t) and F(t) are not shared out"; cat "$tmp/two.log"; exit 1; }
+# Rank 0 holds half the MSD and C(t) store (888 bytes per particle at the defaults).
+grep -q "correlator memory per flowing particle of the scene, held by rank 0 of 2: msd+vacf 444 B" "$tmp/two.log" ||
+  { echo "rank 0 does not hold half the store"; cat "$tmp/two.log"; exit 1; }
 # Half the run on 2 ranks, the rest on one process; half on one process, the rest on 3 ranks.
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set run.steps=1500 --set output.file=\"$tmp/a.h5\" > "$tmp/a1.log" 2>&1 || { cat "$tmp/a1.log"; exit 1; }
 "$repose" run "$tmp/run.toml" --resume --set output.file=\"$tmp/a.h5\" > "$tmp/a2.log" 2>&1 || { cat "$tmp/a2.log"; exit 1; }
@@ -76,6 +81,8 @@ for name, ranks in (("two", 2), ("a", 1), ("b", 3)):
             x, y = a[n][()], b[n][()]
             assert x.shape == y.shape, (name, n, x.shape, y.shape)
             assert np.allclose(x, y, rtol=1e-9, atol=1e-12 * max(1.0, float(np.abs(x).max(initial=0.0)))), (name, n, np.abs(x - y).max())
+            # F(t)'s integer sums, added over the ranks, are the one-process sums.
+            assert not n.startswith("analysis/force_correlation/") or np.array_equal(x, y), (name, n, "not bit for bit")
     print(f"{name}: {len(names)} /analysis datasets agree with the one-process run")
 PY
 # A new run from this run's state, replicated 2 x 1 (scene.kind = "state"): on 2 ranks the same

@@ -23,3 +23,4 @@ endfunction()
 
 repose_mpi_test(test_mpi_replicas)
 repose_mpi_test(test_decomposition 1 2 3 4)
+repose_mpi_test(test_rank_share)

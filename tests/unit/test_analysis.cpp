@@ -210,10 +210,12 @@ TYPED_TEST(Analysis, ForceCorrelationMatchesBruteForceAtEveryLag) {
   AnalysisSpec spec;
   spec.force_every = 10;
   spec.force = MultipleTauSpec{8, 2, 4};  // lags up to 56 samples
-  ForceCorrelationObserver<TypeParam> obs(spec, chute.setup.dt, 300);
+  SampleView<TypeParam> view = chute.advance(spec.force_every);
+  ForceCorrelationObserver<TypeParam> obs(spec, view, chute.setup.dt, 300);
   std::vector<std::map<std::uint64_t, BruteContact>> series;
   for (int s = 0; s < 96; ++s) {
-    obs.sample(chute.advance(spec.force_every));
+    if (s) view = chute.advance(spec.force_every);
+    obs.sample(view);
     series.push_back(brute_contacts(chute.host(), chute.setup.box, chute.setup.params.kn));
   }
   auto correlation = [&](long lag, long block) {
