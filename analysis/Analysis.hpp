@@ -34,7 +34,7 @@ class AnalysisStage {
   virtual void save(Hdf5File& out) const = 0;
   virtual void load(const Hdf5Reader& in) = 0;
   // Seconds spent sampling, per observer (name, seconds), then ("gather", seconds) spent getting
-  // the samples (under MPI the whole scene gathered on every rank), for the run log and benchmarks.
+  // whole-scene samples (under MPI gathered on every rank), for the run log and benchmarks.
   virtual std::vector<std::pair<std::string, double>> timings() const = 0;
 };
 

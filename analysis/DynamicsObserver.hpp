@@ -6,6 +6,8 @@
 //   sample interval (rectangle rule), u_x(z) the mass-weighted mean of the depth bin at that sample.
 //   C_a(t) = <v_a(t0+t) v_a(t0)> for y and z, and for v_x - u_x(z).
 // Both come from one DisplacementCorrelator (C(t) beyond level 0 from block displacements).
+// Under MPI each rank keeps its id block's particles (parallel/RankShare.hpp), routed to it from
+// their ranks at each sample; the depth bins' mean flow is summed over the ranks.
 #include <Kokkos_Core.hpp>
 #include <sstream>
 
@@ -27,7 +29,8 @@ class DynamicsObserver final : public Observer<Space> {
         bins_(DepthBins::covering(first.p, spec.bin_width)),
         corr_(spec.displacement, index_.block, 3, dt_sample_),
         origin_("msd_origin", index_.items(), 3), msd_signal_("msd_signal", index_.items(), 3),
-        vacf_signal_("vacf_signal", index_.items(), 3), flow_("bin_flow", bins_.count, 2) {}
+        vacf_signal_("vacf_signal", index_.items(), 3), flow_("bin_flow", bins_.count, 2),
+        starts_(block_starts(index_.block)) {}
 
   int every() const override { return every_; }
   // This rank's share: all of it on one process.
@@ -36,7 +39,7 @@ class DynamicsObserver final : public Observer<Space> {
     return b.total ? (corr_.bytes_per_item() + sizeof(double) * 3) * b.items / b.total : 0;  // + origins, non-affine x
   }
   std::string name() const override { return "msd+vacf"; }
-  bool reads_contacts() const override { return false; }
+  bool needs_scene() const override { return false; }
   std::string describe() const override {
     const auto& schedule = corr_.schedule();
     const auto& spec = schedule.spec();
@@ -50,8 +53,14 @@ class DynamicsObserver final : public Observer<Space> {
 
   void sample(const SampleView<Space>& s) override {
     Kokkos::Profiling::pushRegion("repose::DynamicsObserver");
-    mean_flow(s);
-    signals(s);
+    const SampleView<Space> mine = s.whole ? s : own_block(s);
+    mean_flow(mine);
+    if (!s.whole) {  // each rank binned its block: the sums over the ranks cover every flowing particle
+      std::vector<double> flow = to_vector(flow_);
+      sum_over(flow, index_.block.ranks);
+      from_vector(flow_, flow, "bin flow");
+    }
+    signals(mine);
     corr_.push(msd_signal_, vacf_signal_);
     ++samples_;
     Kokkos::Profiling::popRegion();
@@ -103,6 +112,40 @@ class DynamicsObserver final : public Observer<Space> {
     });
   }
 
+  // From a local view under MPI: the sample with this rank's id block of flowing particles in
+  // place of its own particles (the fields the kernels above and below read).
+  SampleView<Space> own_block(const SampleView<Space>& s) {
+    struct Record {
+      std::int64_t gid;
+      double x[3], v[3], mass;
+      int image_y;
+    };
+    using Kokkos::HostSpace;
+    const auto gid = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.gid);
+    const auto flag = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.flag);
+    const auto x = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.x);
+    const auto v = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.v);
+    const auto m = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.mass);
+    const auto image = Kokkos::create_mirror_view_and_copy(HostSpace(), s.p.image);
+    std::vector<Record> mine;
+    for (int i = 0; i < s.p.n; ++i)
+      if (flag(i) != Frozen) mine.push_back({gid(i), {x(i, 0), x(i, 1), x(i, 2)}, {v(i, 0), v(i, 1), v(i, 2)}, m(i), image(i, 1)});
+    const std::vector<Record> got = route_to_blocks(mine, [](const Record& r) { return r.gid; }, starts_, index_.block.ranks);
+    if (host_block_.n != int(got.size())) host_block_.resize(int(got.size()));
+    for (int k = 0; k < host_block_.n; ++k) {
+      const Record& r = got[std::size_t(k)];
+      host_block_.gid(k) = r.gid;
+      host_block_.flag(k) = Flowing;
+      host_block_.mass(k) = r.mass;
+      host_block_.image(k, 1) = r.image_y;
+      for (int d = 0; d < 3; ++d) { host_block_.x(k, d) = r.x[d]; host_block_.v(k, d) = r.v[d]; }
+    }
+    deep_copy_particles(block_, host_block_);
+    SampleView<Space> out = s;
+    out.p = block_;
+    return out;
+  }
+
   void signals(const SampleView<Space>& s) {
     // One type per declaration (nvcc insists that every auto in one declaration deduce alike).
     const auto x = s.p.x, v = s.p.v;
@@ -149,6 +192,9 @@ class DynamicsObserver final : public Observer<Space> {
   mutable std::vector<double> whole_origin_;     // under MPI: collect()'s origins of every rank (on rank 0)
   Kokkos::View<double**, memory_space> msd_signal_, vacf_signal_;
   Kokkos::View<double**, memory_space> flow_;    // (bin, [mass, x-momentum])
+  std::vector<std::int64_t> starts_;             // every rank's first id (route_to_blocks)
+  HostParticles host_block_;                     // under MPI: the routed block, kept from sample to sample
+  Particles<Space> block_;
   long samples_ = 0;
 };
 

@@ -50,10 +50,10 @@ class ObserverSet final : public AnalysisStage {
   void sample(Engine& engine) override {
     const auto start = std::chrono::steady_clock::now();
     const long step = engine.step();
-    bool contacts = false;
-    for (const auto& o : observers_) contacts = contacts || (step % o->every() == 0 && o->reads_contacts());
-    // Under MPI: the scene gathered, its contacts only when an observer due reads them.
-    const SampleView<Space> view = contacts ? source(engine).sample_view() : source(engine).particle_view();
+    bool scene = false;
+    for (const auto& o : observers_) scene = scene || (step % o->every() == 0 && o->needs_scene());
+    // Under MPI: the scene gathered only when an observer due needs it (every observer then reads it).
+    const SampleView<Space> view = scene ? source(engine).sample_view() : source(engine).local_view();
     Kokkos::fence();
     view_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (std::size_t k = 0; k < observers_.size(); ++k) {

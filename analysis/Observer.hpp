@@ -16,8 +16,9 @@ class Observer {
   virtual ~Observer() = default;
   virtual int every() const = 0;
   virtual void sample(const SampleView<Space>& view) = 0;
-  // false: sample() reads the particles only, not the neighbour rows and contact forces.
-  virtual bool reads_contacts() const { return true; }
+  // true: sample() needs the whole scene with its contacts (under MPI gathered on every rank at
+  // this sample, O(N) per rank); false: it takes SampleSource::local_view() and routes its share.
+  virtual bool needs_scene() const { return true; }
   virtual void write(Hdf5File& out) = 0;
   virtual std::string name() const = 0;      // short, for timings
   virtual std::string describe() const = 0;  // one line for the run log

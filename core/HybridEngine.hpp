@@ -98,7 +98,7 @@ class HybridEngine final : public Engine, public SampleSource<Space> {
     return s.str();
   }
   SampleView<Space> sample_view() override { return dynamic_cast<SampleSource<Space>&>(*inner_).sample_view(); }
-  SampleView<Space> particle_view() override { return dynamic_cast<SampleSource<Space>&>(*inner_).particle_view(); }
+  SampleView<Space> local_view() override { return dynamic_cast<SampleSource<Space>&>(*inner_).local_view(); }
 
   bool hard() const { return hard_; }
   int switches() const { return switches_; }

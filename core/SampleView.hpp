@@ -21,7 +21,11 @@ struct SampleView {
   Gravity gravity;
   long step = 0;
   double time = 0;
-  RankGroup ranks;  // under MPI: every rank holding this (whole) sample, for observers that share it out
+  RankGroup ranks;  // under MPI: the ranks that share this sample, for observers that share it out
+  // true: every particle of the scene (one process, or gathered on every rank). false (local_view
+  // under MPI): this rank's own particles [0, p.n) and their ghosts after them, with the rows of
+  // its own particles; an observer then routes what it needs (parallel/RankShare.hpp).
+  bool whole = true;
 };
 
 template <class Space>
@@ -30,9 +34,9 @@ class SampleSource {
   virtual ~SampleSource() = default;
   // Valid after Engine::run(steps, true): the forces are those of the last step.
   virtual SampleView<Space> sample_view() = 0;
-  // The same for observers that read the particles only: under MPI its gathered rows are empty
-  // (every count 0), which saves gathering them (the bulk of a gather).
-  virtual SampleView<Space> particle_view() { return sample_view(); }
+  // The same without a gather: under MPI this rank's part (SampleView::whole false); on one
+  // process the whole scene.
+  virtual SampleView<Space> local_view() { return sample_view(); }
 };
 
 }  // namespace repose

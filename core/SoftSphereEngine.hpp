@@ -138,8 +138,20 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
   }
 
   // Under MPI: the whole scene gathered on every rank (parallel/GatherSample.hpp).
-  SampleView<Space> sample_view() override { return view(true); }
-  SampleView<Space> particle_view() override { return view(false); }
+  SampleView<Space> sample_view() override {
+    const SampleView<Space> local = own_view();
+    return domain_ ? gather_(local, domain_->decomposition().comm) : local;
+  }
+  SampleView<Space> local_view() override {
+    SampleView<Space> v = own_view();
+    if (domain_) {
+      v.whole = false;
+      v.ranks.comm = domain_->decomposition().comm;
+      MPI_Comm_rank(v.ranks.comm, &v.ranks.rank);
+      MPI_Comm_size(v.ranks.comm, &v.ranks.size);
+    }
+    return v;
+  }
 
   // Seconds spent in halo exchange and migration (0 without a domain decomposition).
   double communication_seconds() const { return domain_ ? domain_->comm_seconds() : 0.0; }
@@ -218,9 +230,8 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
     judge_overlap(w, step_, warn, warned_overlap_);
   }
 
-  SampleView<Space> view(bool rows) {
-    const SampleView<Space> local{p_, list_, stats_, setup_.box, setup_.gravity, step_, step_ * setup_.dt};
-    return domain_ ? gather_(local, domain_->decomposition().comm, rows) : local;
+  SampleView<Space> own_view() const {
+    return SampleView<Space>{p_, list_, stats_, setup_.box, setup_.gravity, step_, step_ * setup_.dt};
   }
 
   EngineSetup setup_;

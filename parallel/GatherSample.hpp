@@ -1,11 +1,12 @@
 #pragma once
-// Under MPI the analysis stage sees the whole scene on every rank: every rank's particles, their
-// neighbour rows (partners renumbered into the gathered order) and the contact forces the last
-// step recorded, gathered from all ranks in rank order. Each rank then runs the same observers on
-// the same data, or each its share of it (parallel/RankShare.hpp) with every sum taken over the
-// ranks, so their results (and the collective writes of them) agree; rank 0's are written.
-// The gather itself is O(N) memory and work per rank and sample: fine to about 10^6 particles;
-// beyond that each rank should receive its share only (docs/scaling.md).
+// The analysis stage's whole-scene sample under MPI: every rank's particles, their neighbour rows
+// (partners renumbered into the gathered order) and the contact forces the last step recorded,
+// gathered from all ranks in rank order. Each rank then runs the same observers on the same data,
+// or each its share of it (parallel/RankShare.hpp) with every sum taken over the ranks, so their
+// results (and the collective writes of them) agree; rank 0's are written.
+// The gather itself is O(N) memory and work per rank and sample, so the analysis stage asks for it
+// only at the samples of observers that need the whole scene (P(f), profiles, network snapshots);
+// the MSD, C(t) and F(t) route their shares instead (SampleSource::local_view, docs/scaling.md).
 #include <mpi.h>
 
 #include <Kokkos_Core.hpp>
@@ -26,18 +27,13 @@ namespace repose {
 template <class Space>
 class SampleGather {
  public:
-  // rows = false: the particles only, every gathered row empty.
-  SampleView<Space> operator()(const SampleView<Space>& local, MPI_Comm comm, bool rows) {
+  SampleView<Space> operator()(const SampleView<Space>& local, MPI_Comm comm) {
     gather_particles_into(local.p, comm, all_, particle_buffers_);
-    if (rows) {
-      flatten_rows(local);
-      allgather_into(counts_, all_counts_, comm);
-      allgather_into(partners_, all_partners_, comm);
-      allgather_into(forces_, all_forces_, comm);
-      index_gids();
-    } else {
-      all_counts_.assign(std::size_t(all_.n), 0);
-    }
+    flatten_rows(local);
+    allgather_into(counts_, all_counts_, comm);
+    allgather_into(partners_, all_partners_, comm);
+    allgather_into(forces_, all_forces_, comm);
+    index_gids();
     SampleView<Space> out = local;
     out.ranks.comm = comm;
     MPI_Comm_rank(comm, &out.ranks.rank);

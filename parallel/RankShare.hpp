@@ -1,12 +1,14 @@
 #pragma once
-// The analysis stage's work shared out over MPI ranks. Under MPI every rank holds the whole
-// sample (parallel/GatherSample.hpp); an observer whose cost and memory grow with the particles
-// (the MSD and C(t) store, F(t)'s contact lists) keeps only its rank's share of them: the flowing
-// particles' ids in ascending order cut into one contiguous block per rank (a contact goes with
-// its lower id), every sum taken over the ranks. The blocks in rank order are the whole id order,
-// so a checkpoint holds the blocks concatenated and reads back on any number of ranks.
+// The analysis stage's work shared out over MPI ranks. An observer whose cost and memory grow
+// with the particles (the MSD and C(t) store, F(t)'s contact lists) keeps only its rank's share of
+// them: the flowing particles' ids in ascending order cut into one contiguous block per rank (a
+// contact goes with its lower id), every sum taken over the ranks. Each rank's particles (or
+// contacts) are routed to the ranks whose blocks hold their ids (route_to_blocks), so no rank
+// receives more than its share. The blocks in rank order are the whole id order, so a checkpoint
+// holds the blocks concatenated and reads back on any number of ranks.
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -74,6 +76,47 @@ void sum_over(std::vector<T>& v, const RankGroup& g) {
 inline double max_over(double x, const RankGroup& g) {
   if (g.size > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_MAX, g.comm);
   return x;
+}
+
+// Every rank's first id, in rank order (rank 0's the lowest possible): where route_to_blocks sends.
+inline std::vector<std::int64_t> block_starts(const IdBlock& b) {
+  std::vector<std::int64_t> starts(std::size_t(b.ranks.size), b.lo);
+  if (b.ranks.size > 1) MPI_Allgather(&b.lo, 1, MPI_INT64_T, starts.data(), 1, MPI_INT64_T, b.ranks.comm);
+  return starts;
+}
+
+// Sends each record of `mine` to the rank whose id block holds id_of(record) (starts:
+// block_starts) and returns the records this rank receives: by sending rank, each rank's in their
+// order in `mine`. Collective; T is copied as bytes.
+template <class T, class IdOf>
+std::vector<T> route_to_blocks(const std::vector<T>& mine, IdOf id_of, const std::vector<std::int64_t>& starts,
+                               const RankGroup& g) {
+  if (g.size == 1) return mine;
+  const std::size_t ranks = std::size_t(g.size);
+  std::vector<int> dest(mine.size()), send_counts(ranks, 0), recv_counts(ranks), send_at(ranks), recv_at(ranks);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    dest[k] = int(std::upper_bound(starts.begin(), starts.end(), id_of(mine[k])) - starts.begin()) - 1;
+    ++send_counts[std::size_t(dest[k])];
+  }
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, g.comm);
+  long long sent = 0, received = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    send_at[r] = int(sent);
+    recv_at[r] = int(received);
+    sent += send_counts[r];
+    received += recv_counts[r];
+  }
+  if (received > 2147483647LL) throw std::runtime_error("route: " + std::to_string(received) + " records exceed MPI's int counts");
+  std::vector<T> send(mine.size()), out(static_cast<std::size_t>(received));
+  std::vector<int> next = send_at;
+  for (std::size_t k = 0; k < mine.size(); ++k) send[std::size_t(next[std::size_t(dest[k])]++)] = mine[k];
+  MPI_Datatype element;
+  MPI_Type_contiguous(int(sizeof(T)), MPI_BYTE, &element);
+  MPI_Type_commit(&element);
+  MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), element, out.data(), recv_counts.data(), recv_at.data(),
+                element, g.comm);
+  MPI_Type_free(&element);
+  return out;
 }
 
 // Every rank's `mine` concatenated in rank order, on rank 0 (the other ranks get nothing).

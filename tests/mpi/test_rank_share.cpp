@@ -1,5 +1,6 @@
 // The analysis stage's work shared out over the ranks (parallel/RankShare.hpp), under mpirun with
-// 1, 2 and 4 ranks: the id blocks partition the ids in rank order; F(t)'s pair store, each rank
+// 1, 2 and 4 ranks: the id blocks partition the ids in rank order; records routed to the blocks
+// arrive each at the one rank that owns its id, none lost, in order; F(t)'s pair store, each rank
 // holding its share, gives the one-process correlation bit for bit; the MSD and C(t) store gives
 // it to reduction rounding; a checkpoint collected from the shared stores continues, on this
 // number of ranks or on one process, to the same results.
@@ -7,7 +8,9 @@
 #include <mpi.h>
 
 #include <Kokkos_Core.hpp>
+#include <algorithm>
 #include <array>
+#include <limits>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -95,6 +98,43 @@ void expect_same_pairs(const PairCorrelator& a, const PairCorrelator& b, const s
   EXPECT_EQ(a.lags(), b.lags()) << what;
   EXPECT_EQ(a.origins(), b.origins()) << what;
   for (int part = 0; part < 2; ++part) EXPECT_EQ(a.normalised(part), b.normalised(part)) << what << ", part " << part;
+}
+
+// Each rank holds a scattered, different set of ids (every id on exactly one rank, as particles
+// are), with a payload that names the sender; after routing, each rank must hold exactly the
+// records whose ids its block owns, each once, senders in rank order and each sender's records
+// in the order it held them.
+TEST(RankShare, RoutedRecordsReachTheOwnersOfTheirIds) {
+  struct Record {
+    std::int64_t id;
+    int sender, position;
+  };
+  const RankGroup g = world();
+  std::vector<std::int64_t> flowing;
+  for (std::int64_t id = 10; id < 2000; id += 1 + id % 4) flowing.push_back(id);
+  const IdBlock mine = IdBlock::of(flowing, g);
+  const std::vector<std::int64_t> starts = block_starts(mine);
+  ASSERT_EQ(int(starts.size()), g.size);
+  EXPECT_EQ(starts[0], std::numeric_limits<std::int64_t>::min()) << "rank 0 takes every id below the others";
+  std::mt19937_64 rng(7);
+  std::vector<Record> held;
+  for (std::int64_t id = 0; id < 2100; ++id)  // ids beyond the flowing ones too (frozen, say)
+    if (int(rng() % std::uint64_t(g.size)) == g.rank) held.push_back({id, g.rank, int(held.size())});
+  std::shuffle(held.begin(), held.end(), rng);
+  for (std::size_t k = 0; k < held.size(); ++k) held[k].position = int(k);
+  const std::vector<Record> got = route_to_blocks(held, [](const Record& r) { return r.id; }, starts, g);
+  long expected = 0;
+  for (std::int64_t id = 0; id < 2100; ++id) expected += mine.owns(id);
+  EXPECT_EQ(long(got.size()), expected);
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_TRUE(mine.owns(got[k].id)) << "id " << got[k].id << " on rank " << g.rank;
+    if (k > 0 && got[k].sender == got[k - 1].sender) EXPECT_GT(got[k].position, got[k - 1].position) << "order kept";
+    if (k > 0) EXPECT_GE(got[k].sender, got[k - 1].sender) << "senders in rank order";
+  }
+  std::vector<std::int64_t> ids;
+  for (const auto& r : got) ids.push_back(r.id);
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "an id arrived twice";
 }
 
 TEST(RankShare, PairStoreSharedOutIsTheOneProcessStoreBitForBit) {
