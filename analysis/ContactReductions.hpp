@@ -1,7 +1,9 @@
 #pragma once
 // Sums over the contacts recorded by the engine's last step (each contact once: the row that owns
-// it, see ContactStats::pair_force), and the instantaneous coordination number they give.
+// it, see ContactStats::pair_force), and the instantaneous coordination number they give; and how
+// an observer adds one sample's sums to its totals, over the ranks when the sample is local.
 #include <Kokkos_Core.hpp>
+#include <vector>
 
 #include "core/SampleView.hpp"
 
@@ -31,6 +33,7 @@ struct ContactCensus {
   double mean_normal_force() const { return contacts() > 0 ? normal_force_sum / contacts() : 0.0; }
 };
 
+// The census of the whole scene: from a local view (under MPI) this rank's, summed over the ranks.
 template <class Space>
 ContactCensus census(const SampleView<Space>& s) {
   const auto flag = s.p.flag;
@@ -42,8 +45,31 @@ ContactCensus census(const SampleView<Space>& s) {
   double n = 0;
   Kokkos::parallel_reduce("repose::count_flowing", Kokkos::RangePolicy<Space>(0, s.p.n),
       KOKKOS_LAMBDA(int i, double& acc) { acc += flag(i) == Frozen ? 0.0 : 1.0; }, n);
+  if (!s.whole) {
+    std::vector<double> sums{c.flowing_pairs, c.base_pairs, c.normal_force_sum, n};
+    sum_over(sums, s.ranks);
+    c.flowing_pairs = sums[0];
+    c.base_pairs = sums[1];
+    c.normal_force_sum = sums[2];
+    n = sums[3];
+  }
   c.n_flowing = int(n);
   return c;
+}
+
+// total += fresh, element by element, where fresh holds one sample's sums over the view's
+// particles or contacts: from a local view they are first summed over the ranks, so every rank
+// holds the whole scene's totals. fresh is cleared for the next sample.
+template <class Space, class View>
+void add_sample(const View& total, const View& fresh, const SampleView<Space>& s) {
+  using T = typename View::non_const_value_type;
+  const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), fresh);
+  const auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), total);
+  std::vector<T> sums(f.data(), f.data() + f.span());
+  if (!s.whole) sum_over(sums, s.ranks);
+  for (std::size_t k = 0; k < sums.size(); ++k) t.data()[k] += sums[k];
+  Kokkos::deep_copy(total, t);
+  Kokkos::deep_copy(fresh, T(0));
 }
 
 }  // namespace repose

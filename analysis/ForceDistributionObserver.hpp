@@ -4,7 +4,8 @@
 // number z (contacts with the base count, ContactCensus::z_all): high-z (z > z_high) and
 // low-z (z < z_low). Every particle-particle contact with a flowing partner counts; wall
 // contacts do not. Forces below 0 (an attractive dashpot at the end of a contact) and above
-// pf_max are counted apart, so the histogram's normalisation is exact.
+// pf_max are counted apart, so the histogram's normalisation is exact. Under MPI each rank bins
+// the contacts its own rows hold, and the counts and the census are summed over the ranks.
 #include <Kokkos_Core.hpp>
 #include <sstream>
 #include <vector>
@@ -21,10 +22,11 @@ class ForceDistributionObserver final : public Observer<Space> {
  public:
   static constexpr int classes = 3;  // overall, high z, low z
   ForceDistributionObserver(const AnalysisSpec& spec)
-      : spec_(spec), counts_("pf_counts", classes, spec.pf_bins + 2) {}
+      : spec_(spec), counts_("pf_counts", classes, spec.pf_bins + 2), fresh_("pf_sample_counts", classes, spec.pf_bins + 2) {}
 
   int every() const override { return spec_.pf_every; }
   std::string name() const override { return "pf"; }
+  bool needs_scene() const override { return false; }
   std::string describe() const override {
     std::ostringstream o;
     o << "P(f), f = f_n/<f_n> per configuration, " << spec_.pf_bins << " bins on [0, " << spec_.pf_max << "], every "
@@ -41,6 +43,7 @@ class ForceDistributionObserver final : public Observer<Space> {
       ++configs_[0];
       if (cls) ++configs_[cls];
       histogram(s, 1.0 / c.mean_normal_force(), cls);
+      add_sample(counts_, fresh_, s);
     }
     Kokkos::Profiling::popRegion();
   }
@@ -88,7 +91,7 @@ class ForceDistributionObserver final : public Observer<Space> {
   void histogram(const SampleView<Space>& s, double inv_mean, int cls) {
     const auto count = s.list.count;
     const auto pf = s.stats.pair_force;
-    const auto counts = counts_;
+    const auto counts = fresh_;
     const int nb = spec_.pf_bins;
     const double scale = inv_mean * nb / spec_.pf_max;
     Kokkos::parallel_for("repose::pf_histogram", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
@@ -105,6 +108,7 @@ class ForceDistributionObserver final : public Observer<Space> {
  private:
   AnalysisSpec spec_;
   Kokkos::View<long**, typename Space::memory_space> counts_;  // (class, [below 0, bins..., above max])
+  Kokkos::View<long**, typename Space::memory_space> fresh_;   // the same, of the sample being taken
   long configs_[classes] = {0, 0, 0};
 };
 

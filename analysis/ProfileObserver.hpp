@@ -9,12 +9,15 @@
 //                        fraction of the branch vector's z extent inside the bin, / V_bin;
 //   inertial number I = (du_x/dz) d / sqrt(sigma_zz / rho_p) (central differences, d = mean
 //   flowing diameter, rho_p = flowing mass / flowing volume) and mu = |sigma_xz| / sigma_zz.
+// Under MPI each rank adds its own particles and the contacts its rows hold, summed over the ranks
+// at every sample.
 #include <Kokkos_Core.hpp>
 #include <cmath>
 #include <sstream>
 #include <vector>
 
 #include "analysis/AnalysisSpec.hpp"
+#include "analysis/ContactReductions.hpp"
 #include "analysis/DepthBins.hpp"
 #include "analysis/Observer.hpp"
 #include "core/ThermoReduce.hpp"
@@ -43,6 +46,7 @@ class ProfileObserver final : public Observer<Space> {
 
   int every() const override { return every_; }
   std::string name() const override { return "profiles"; }
+  bool needs_scene() const override { return false; }
   std::string describe() const override {
     std::ostringstream o;
     o << "depth profiles in " << bins_.count << " bins of " << bins_.width << " from z = " << bins_.z0 << " every " << every_
@@ -52,8 +56,10 @@ class ProfileObserver final : public Observer<Space> {
 
   void sample(const SampleView<Space>& s) override {
     Kokkos::Profiling::pushRegion("repose::ProfileObserver");
+    if (fresh_.extent(0) != sums_.extent(0)) fresh_ = decltype(fresh_)("profile_sample_sums", bins_.count, profile::Count);
     particles(s);
     contacts(s);
+    add_sample(sums_, fresh_, s);
     ++samples_;
     Kokkos::Profiling::popRegion();
   }
@@ -76,7 +82,7 @@ class ProfileObserver final : public Observer<Space> {
   // Kernels. Public: nvcc does not allow extended lambdas in private member functions.
   void particles(const SampleView<Space>& s) {
     using namespace profile;
-    const auto sums = sums_;
+    const auto sums = fresh_;
     const auto x = s.p.x, v = s.p.v;
     const auto m = s.p.mass, r = s.p.radius;
     const auto flag = s.p.flag;
@@ -95,7 +101,7 @@ class ProfileObserver final : public Observer<Space> {
 
   void contacts(const SampleView<Space>& s) {
     using namespace profile;
-    const auto sums = sums_;
+    const auto sums = fresh_;
     const auto x = s.p.x;
     const auto count = s.list.count;
     const auto neigh = s.list.neigh;
@@ -135,6 +141,7 @@ class ProfileObserver final : public Observer<Space> {
   int every_;
   DepthBins bins_;
   Kokkos::View<double**, typename Space::memory_space> sums_;  // (bin, profile::Field)
+  Kokkos::View<double**, typename Space::memory_space> fresh_;  // the same, of the sample being taken
   double area_, density_ = 0, diameter_ = 0;
   long samples_ = 0;
 };

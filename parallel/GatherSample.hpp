@@ -5,8 +5,9 @@
 // or each its share of it (parallel/RankShare.hpp) with every sum taken over the ranks, so their
 // results (and the collective writes of them) agree; rank 0's are written.
 // The gather itself is O(N) memory and work per rank and sample, so the analysis stage asks for it
-// only at the samples of observers that need the whole scene (P(f), profiles, network snapshots);
-// the MSD, C(t) and F(t) route their shares instead (SampleSource::local_view, docs/scaling.md).
+// only once at its start and at the samples of observers that need the whole scene (network
+// snapshots); the others route their shares or sum over the ranks (SampleSource::local_view,
+// docs/scaling.md).
 #include <mpi.h>
 
 #include <Kokkos_Core.hpp>
