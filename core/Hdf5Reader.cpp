@@ -39,8 +39,18 @@ std::vector<hsize_t> Hdf5Reader::shape(const std::string& dataset) const {
 
 template <class T>
 std::vector<T> Hdf5Reader::read(const std::string& dataset, hid_t type) const {
+  // A corrupt header may claim any shape: refuse one whose values the file's bytes cannot hold
+  // (Repose writes uncompressed 8-byte values) before allocating for it.
+  hsize_t file_bytes = 0;
+  H5Fget_filesize(file_, &file_bytes);
+  const hsize_t limit = file_bytes / sizeof(T);
   std::size_t n = 1;
-  for (hsize_t d : shape(dataset)) n *= d;
+  for (hsize_t d : shape(dataset)) {
+    if (d != 0 && n > limit / d)
+      throw std::runtime_error(path_ + ": dataset " + dataset + " claims more values than the file's " + std::to_string(file_bytes) +
+                               " bytes can hold (corrupt file?)");
+    n *= d;
+  }
   std::vector<T> out(n);
   const hid_t d = H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT);
   herr_t status;
@@ -72,7 +82,7 @@ std::string Hdf5Reader::attribute(const std::string& object, const std::string& 
 }
 
 std::uint64_t Hdf5Reader::content_hash() const {
-  struct Visit { const Hdf5Reader* self; std::uint64_t hash = 0; bool failed = false; } v{this};
+  struct Visit { const Hdf5Reader* self; std::uint64_t hash = 0; bool failed = false; std::string why; } v{this};
   auto cb = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
     auto& v = *static_cast<Visit*>(data);
     const hid_t o = H5Oopen(v.self->file_, name, H5P_DEFAULT);
@@ -93,6 +103,10 @@ std::uint64_t Hdf5Reader::content_hash() const {
         const auto x = v.self->doubles(name);
         v.hash += dataset_hash(name, x.data(), x.size() * sizeof(double));
       }
+    } catch (const std::runtime_error& e) {  // Hdf5Reader's own errors name the file and the dataset
+      v.failed = true;
+      v.why = e.what();
+      return -1;
     } catch (...) {
       v.failed = true;
       return -1;
@@ -101,6 +115,7 @@ std::uint64_t Hdf5Reader::content_hash() const {
   };
   herr_t status;
   H5E_BEGIN_TRY { status = H5Lvisit(file_, H5_INDEX_NAME, H5_ITER_NATIVE, cb, &v); } H5E_END_TRY;
+  if (!v.why.empty()) throw std::runtime_error(v.why);
   if (status < 0 || v.failed) throw std::runtime_error(path_ + ": cannot read every dataset (corrupt file?)");
   return v.hash;
 }

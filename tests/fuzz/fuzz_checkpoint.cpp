@@ -4,7 +4,10 @@
 // block) is one Repose wrote, and behind the seal Debian's HDF5 1.10.8 is not robust against
 // arbitrary bytes (this target, resealing mutated files, found a leak, absurd allocations and on
 // 2026-12-17 a heap-buffer overflow inside H5Aopen_by_name), which no check of Repose's can
-// prevent. The layers behind the seal are tested on files Repose wrote (test_checkpoint).
+// prevent. ctest runs it with -use_cmp=0 so that libFuzzer cannot copy the expected hash from
+// the comparison into the header (CMakeLists.txt). The layers behind the seal are tested on files
+// Repose wrote (test_checkpoint) and on the stored case sealed-huge-dataset-claim, a sealed file
+// whose dataset claims 2^29 values (4 GiB).
 #include <unistd.h>
 
 #include <cstddef>

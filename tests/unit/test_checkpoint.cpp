@@ -1,11 +1,13 @@
 // Checkpoints: run 2N steps, or N steps, checkpoint, restore into a new engine and run N more —
 // the same bits in every particle field and in the energy ledger. A corrupt or truncated
-// checkpoint is refused with a message naming the file.
+// checkpoint is refused with a message naming the file, and so is a dataset whose header claims
+// more values than the file holds.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 
 #include <sys/wait.h>
@@ -16,6 +18,7 @@
 #include "core/Checkpoint.hpp"
 #include "core/ChuteScene.hpp"
 #include "core/Engine.hpp"
+#include "core/Hdf5Reader.hpp"
 
 namespace repose::test {
 
@@ -118,6 +121,37 @@ TEST(CheckpointFile, CorruptOrTruncatedIsRefused) {
   // Not a checkpoint at all.
   std::ofstream(path, std::ios::binary) << "hello";
   expect_refused(path);
+  std::remove(path.c_str());
+}
+
+// A dataset whose (never written) storage claims 2^40 values: the reader refuses it by name
+// instead of allocating 8 TiB, also while hashing the whole file (found by fuzz_checkpoint).
+TEST(CheckpointFile, DatasetClaimingMoreThanTheFileHoldsIsRefused) {
+  const std::string path = ::testing::TempDir() + "repose_huge_claim.h5";
+  {
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t huge = hsize_t(1) << 40, small = 3;
+    const std::int64_t values[3] = {1, 2, 3};
+    for (auto [name, dims] : {std::pair{"/huge", huge}, std::pair{"/small", small}}) {
+      const hid_t space = H5Screate_simple(1, &dims, nullptr);
+      const hid_t d = H5Dcreate2(f, name, H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      if (dims == small) H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
+      H5Dclose(d);
+      H5Sclose(space);
+    }
+    H5Fclose(f);
+  }
+  const Hdf5Reader in(path);
+  EXPECT_EQ(in.integers("/small"), (std::vector<std::int64_t>{1, 2, 3}));
+  EXPECT_EQ(in.shape("/huge"), std::vector<hsize_t>{hsize_t(1) << 40});
+  for (const auto& read : {std::function<void()>([&] { in.integers("/huge"); }), std::function<void()>([&] { in.content_hash(); })}) {
+    try {
+      read();
+      ADD_FAILURE() << "the 2^40-value dataset was read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
   std::remove(path.c_str());
 }
 
