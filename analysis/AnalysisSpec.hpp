@@ -9,15 +9,17 @@ struct AnalysisSpec {
   bool enabled = true;
   // MSD and velocity autocorrelation, per flowing particle (analysis/DynamicsObserver.hpp).
   int correlate_every = 100;
-  // Both from one store of decimated displacements (analysis/DisplacementCorrelator.hpp):
-  // 4 bytes x 3 components x (2p + (levels - 1)(p - p/m)) per particle: 864 bytes at these
-  // defaults, for a longest lag of 7 x 2^14 samples (1147 tau at correlate_every = 100, dt = 1e-4).
-  MultipleTauSpec displacement{8, 2, 15};
+  // Both from one store of decimated displacements (analysis/DisplacementCorrelator.hpp),
+  // longest lag 7 x 2^14 samples (1147 tau at correlate_every = 100, dt = 1e-4); levels >= 7
+  // (lags >= 512 samples, 5.1 tau) over every 8th flowing particle: 4 bytes x 3 components x
+  // (2p + 6 (p - p/m) + 8 (p - p/m) / 8) = 528 bytes per particle (864 unthinned).
+  MultipleTauSpec displacement{8, 2, 15, 7, 8};
   // Distinct contact force-force correlation F(t) (analysis/ForceCorrelationObserver.hpp): a
-  // compact store of p + (levels - 1)(p - p/m) = 20 decimated contact lists, 20 bytes per contact
-  // (about 680 bytes per flowing particle at 24 degrees), longest lag 3 x 2^8 samples (15.4 tau).
+  // compact store of p + (levels - 1)(p - p/m) = 20 decimated contact lists, 20 bytes per contact,
+  // longest lag 3 x 2^8 samples (15.4 tau); levels >= 4 (lags >= 32 samples, 0.64 tau) keep one
+  // pair in 8: 10 + 10 / 8 full lists' worth (about 380 bytes per flowing particle at 24 degrees).
   int force_every = 200;
-  MultipleTauSpec force{4, 2, 9};
+  MultipleTauSpec force{4, 2, 9, 4, 8};
   // P(f) (analysis/ForceDistributionObserver.hpp): f = f_n / <f_n> of the configuration.
   int pf_every = 1000;
   double pf_max = 8.0;

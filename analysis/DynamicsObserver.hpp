@@ -36,7 +36,7 @@ class DynamicsObserver final : public Observer<Space> {
   // This rank's share: all of it on one process.
   std::size_t bytes_per_particle() const override {
     const IdBlock& b = index_.block;
-    return b.total ? (corr_.bytes_per_item() + sizeof(double) * 3) * b.items / b.total : 0;  // + origins, non-affine x
+    return b.total ? (corr_.bytes() + sizeof(double) * 3 * b.items) / b.total : 0;  // + origins, non-affine x
   }
   std::string name() const override { return "msd+vacf"; }
   bool needs_scene() const override { return false; }
@@ -47,7 +47,8 @@ class DynamicsObserver final : public Observer<Space> {
     o << "MSD (x non-affine, y, z) and C(t) (v_x - u_x(z), v_y, v_z) of " << index_.block.total << " flowing particles every "
       << every_ << " steps" << describe_share(index_.block) << "; multiple-tau p = " << spec.points << ", m = " << spec.combine << ", " << spec.levels
       << " levels (longest lag " << schedule.lag(spec.levels - 1, spec.points - 1) * dt_sample_
-      << "), decimated displacements, C(t) beyond lag p from block displacements; u_x(z) in bins of " << bins_.width;
+      << "), decimated displacements, C(t) beyond lag p from block displacements" << schedule.thinning(dt_sample_, "particles")
+      << "; u_x(z) in bins of " << bins_.width;
     return o.str();
   }
 

@@ -36,7 +36,7 @@ class ForceCorrelationObserver final : public Observer<Space> {
     const auto& s = corr_.schedule().spec();
     o << "F(t) of the total and normal contact forces, pair-resolved, every " << every_ << " steps; multiple-tau p = "
       << s.points << ", m = " << s.combine << ", " << s.levels << " levels, decimated: " << corr_.schedule().stored()
-      << " contact lists of 20 bytes per contact (host)" << describe_share(share_);
+      << " contact lists of 20 bytes per contact (host)" << corr_.schedule().thinning(dt_sample_, "pairs") << describe_share(share_);
     return o.str();
   }
 

@@ -10,6 +10,8 @@
 // q = p - p/m older values: a value leaving a level's window is, when the next level is fed,
 // exactly the one that level's window gains. p + (L - 1) q values in all, instead of p L.
 #include <Kokkos_Macros.hpp>
+#include <algorithm>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -23,11 +25,20 @@ struct MultipleTauSpec {
   int points = 16;  // p: values kept per level
   int combine = 2;  // m: samples of level l-1 per value of level l
   int levels = 10;  // L: longest lag (p - 1) m^(L-1) samples
+  // Levels >= thin_level keep one item in `thin` (1: all): the long lags, whose few independent
+  // origins already limit their precision, are averaged over a fixed subsample of the items (the
+  // particles, or the contacts) for 1/thin of those levels' memory.
+  int thin_level = 1;
+  int thin = 1;
 
+  bool thinned(int level) const { return thin > 1 && level >= thin_level; }
+  // The first level that is thinned (levels when none is).
+  int first_thinned() const { return thin > 1 ? std::min(thin_level, levels) : levels; }
   void validate(const std::string& where) const {
     if (points < 2 || combine < 2 || points % combine != 0)
       throw std::invalid_argument(where + ": points must be >= 2 and a multiple of combine (>= 2)");
     if (levels < 1 || levels > max_tau_levels) throw std::invalid_argument(where + ": levels must be in [1, 40]");
+    if (thin < 1 || thin_level < 1) throw std::invalid_argument(where + ": thin and thin_level must be >= 1");
   }
 };
 
@@ -86,6 +97,14 @@ class MultipleTauSchedule {
   long lag(int l, int j) const { return long(j) * stride_[l]; }
   long stride(int l) const { return stride_[l]; }
   int slots() const { return spec_.levels * spec_.points; }
+  // For the run log: which lags are thinned, e.g. "; lags >= 5.12 over 1 in 8 particles".
+  std::string thinning(double dt_sample, const std::string& items) const {
+    const int l = spec_.first_thinned();
+    if (l >= spec_.levels) return "";
+    std::ostringstream o;
+    o << "; lags >= " << lag(l, first_slot(l)) * dt_sample << " over 1 in " << spec_.thin << " " << items;
+    return o.str();
+  }
   // Values the compact store keeps: p + (L - 1)(p - p/m).
   int stored() const { return spec_.points + (spec_.levels - 1) * (spec_.points - spec_.points / spec_.combine); }
 

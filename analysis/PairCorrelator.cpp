@@ -25,39 +25,73 @@ PairCorrelator::Sample PairCorrelator::Sample::quantised(std::vector<std::uint64
   return s;
 }
 
-std::int64_t PairCorrelator::dot(const Sample& a, const Sample& b, int part) {
+bool PairCorrelator::keeps(std::uint64_t key, int thin) {
+  key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ull;  // splitmix64's finaliser: neighbouring keys scatter
+  key = (key ^ (key >> 27)) * 0x94d049bb133111ebull;
+  return (key ^ (key >> 31)) % std::uint64_t(thin) == 0;
+}
+
+std::int64_t PairCorrelator::dot(const Sample& a, const Sample& b, int part, int thin) {
   std::int64_t s = 0;  // exact: at most 2^31 per product
   std::size_t i = 0, j = 0;
   while (i < a.key.size() && j < b.key.size()) {
     if (a.key[i] < b.key[j]) ++i;
     else if (b.key[j] < a.key[i]) ++j;
     else {
-      for (int d = 3 * part; d < 3 * part + 3; ++d) s += std::int64_t(a.value[i][d]) * b.value[j][d];
+      if (thin == 1 || keeps(a.key[i], thin))
+        for (int d = 3 * part; d < 3 * part + 3; ++d) s += std::int64_t(a.value[i][d]) * b.value[j][d];
       ++i, ++j;
     }
   }
   return s;
 }
 
+PairCorrelator::Sample PairCorrelator::thinned(Sample s, int thin) {
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < s.key.size(); ++c)
+    if (keeps(s.key[c], thin)) { s.key[n] = s.key[c]; s.value[n++] = s.value[c]; }
+  s.key.resize(n);
+  s.value.resize(n);
+  s.key.shrink_to_fit();
+  s.value.shrink_to_fit();
+  return s;
+}
+
+bool PairCorrelator::thinned_slot(std::size_t k) const {
+  const auto& spec = schedule_.spec();
+  return k >= std::size_t(spec.points + (spec.first_thinned() - 1) * (spec.points - spec.points / spec.combine));
+}
+
 // The sample enters level 0; each fed level passes the list leaving its window up one level.
 void PairCorrelator::push(Sample s) {
   const StoreLayout st = schedule_.layout();
+  const MultipleTauSpec& spec = schedule_.spec();
   Sample carry = std::exchange(store_[at(st, 0, st.entry0())], std::move(s));
-  for (int l = 1; l < st.fed; ++l) std::swap(store_[at(st, l, st.entry(l))], carry);
+  for (int l = 1; l < st.fed; ++l) {
+    if (l == spec.first_thinned()) carry = thinned(std::move(carry), spec.thin);
+    std::swap(store_[at(st, l, st.entry(l))], carry);
+  }
   const Sample& now = store_[at(st, 0, st.entry0())];
   const auto then = [&](int level, int j) -> const Sample& {  // V_level[newest - j]
     const int slot = st.find(level, j);  // (moves to the level that holds it)
     return store_[at(st, level, slot)];
   };
   const auto due = schedule_.due(st);
-  std::vector<std::int64_t> dots;  // (lag due, part), summed exactly over the ranks
+  std::vector<std::int64_t> dots;  // (lag due, part), then lag 0 of the kept pairs; summed exactly over the ranks
   for (const auto& [l, j] : due)
     for (int part = 0; part < 2; ++part) dots.push_back(dot(now, then(l, j), part));
+  const bool thins = spec.first_thinned() < spec.levels;
+  for (int part = 0; part < 2; ++part) dots.push_back(thins ? dot(now, now, part, spec.thin) : 0);
   sum_over(dots, share_.ranks);
+  const std::size_t kept = 2 * due.size();
   for (std::size_t k = 0; k < due.size(); ++k) {
     const auto [l, j] = due[k];
     const Sample& old = then(l, j);
-    sums_.add(l * st.p + j, [&](int part) { return double(dots[2 * k + part]) * now.unit[part] * old.unit[part]; });
+    sums_.add(l * st.p + j, [&](int part) {
+      const double scale = now.unit[part % 2] * old.unit[part % 2];
+      if (part < 2) return double(dots[2 * k + part]) * scale;
+      return l == 0 && j == 0 ? double(dots[kept + part - 2]) * scale : 0.0;
+    });
   }
   schedule_.advance();
 }
@@ -74,10 +108,13 @@ std::vector<long> PairCorrelator::lags() const {
 std::vector<double> PairCorrelator::normalised(int part) const {
   std::vector<double> out;
   const int p = schedule_.spec().points;
-  const double zero = sums_.count(0) > 0 ? sums_.mean(part, 0, 1) : 0.0;
+  const auto zero = [&](int l) {  // F(0) of the pairs level l correlates
+    const int of = schedule_.spec().thinned(l) ? part + 2 : part;
+    return sums_.count(0) > 0 ? sums_.mean(of, 0, 1) : 0.0;
+  };
   for (int l = 0; l < schedule_.spec().levels; ++l)
     for (int j = schedule_.first_slot(l); j < p; ++j)
-      if (sums_.count(l * p + j) > 0) out.push_back(zero > 0 ? sums_.mean(part, l * p + j, 1) / zero : 0.0);
+      if (sums_.count(l * p + j) > 0) out.push_back(zero(l) > 0 ? sums_.mean(part, l * p + j, 1) / zero(l) : 0.0);
   return out;
 }
 
@@ -168,10 +205,18 @@ std::size_t PairCorrelator::bytes() const {
   return b;
 }
 
+// Full and thinned lists projected apart (before any thinned list is held, as 1/thin of a full one).
 std::size_t PairCorrelator::bytes_when_full() const {
-  std::size_t held = 0;
-  for (const auto& s : store_) held += !s.key.empty();
-  return held ? bytes() * store_.size() / held : 0;
+  std::size_t held[2] = {0, 0}, bytes[2] = {0, 0}, slots[2] = {0, 0};
+  for (std::size_t k = 0; k < store_.size(); ++k) {
+    const int t = thinned_slot(k);
+    ++slots[t];
+    if (!store_[k].key.empty()) { ++held[t]; bytes[t] += store_[k].bytes(); }
+  }
+  if (held[0] == 0) return 0;
+  const double full = double(bytes[0]) / held[0];
+  const double thin = held[1] ? double(bytes[1]) / held[1] : full / schedule_.spec().thin;
+  return std::size_t(full * slots[0] + thin * slots[1]);
 }
 
 }  // namespace repose

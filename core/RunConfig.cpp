@@ -19,9 +19,12 @@ namespace {
 void read_multiple_tau(ConfigTable& t, const char* prefix, MultipleTauSpec& s) {
   const std::string p(prefix);
   const std::string points = p + "_points", combine = p + "_combine", levels = p + "_levels";
+  const std::string thin_level = p + "_thin_level", thin = p + "_thin";
   t.get(points.c_str(), s.points, 2, 1024);
   t.get(combine.c_str(), s.combine, 2, 64);
   t.get(levels.c_str(), s.levels, 1, 40);
+  t.get(thin_level.c_str(), s.thin_level, 1, 40);
+  t.get(thin.c_str(), s.thin, 1, 1e6);
   if (s.points % s.combine != 0) t.fail(points.c_str(), "must be a multiple of " + combine + " (" + std::to_string(s.combine) + ")");
 }
 

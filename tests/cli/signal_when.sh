@@ -1,8 +1,12 @@
-# Sourced by the cli tests. signal_when PATTERN LOG SIGNAL: waits (10 minutes at most) until LOG
-# matches PATTERN or the background job $pid has ended, sends it SIGNAL, waits for it to end and
-# puts its exit status in $rc.
+# Sourced by the cli tests.
+# await COMMAND...: polls every 0.05 s until COMMAND succeeds or the background job $pid has
+# ended, however loaded the machine is (ctest's timeout bounds the wait; a fixed number of polls
+# let a kill land too early on a busy machine).
+await() { while ! "$@" && kill -0 "$pid" 2>/dev/null; do sleep 0.05; done; }
+# signal_when PATTERN LOG SIGNAL: awaits PATTERN in LOG, sends the job SIGNAL, waits for it to end
+# and puts its exit status in $rc.
 signal_when() {
-  for _ in $(seq 12000); do grep -q "$1" "$2" && break; kill -0 "$pid" 2>/dev/null || break; sleep 0.05; done
+  await grep -q "$1" "$2"
   kill "-$3" "$pid"
   set +e
   wait "$pid"

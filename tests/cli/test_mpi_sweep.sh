@@ -8,6 +8,7 @@
 #   test_mpi_sweep.sh REPOSE_BINARY MPIEXEC [MPIEXEC_FLAGS...]
 set -euo pipefail
 repose=$1; shift
+source "$(dirname "$0")/signal_when.sh"
 mpiexec=("$@")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -23,7 +24,7 @@ grep -q "2 MPI ranks" "$tmp/two.log" || { echo "the 2-rank sweep's log does not 
 "${mpiexec[@]}" -np 2 "$repose" sweep "${sweep[@]}" $(out stop) > "$tmp/stop.log" 2>&1 &
 pid=$!
 # The signal goes to one rank only (as a batch system may deliver it): the other stops with it.
-for _ in $(seq 12000); do grep -q "theta 18.000  window 1 " "$tmp/stop.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+await grep -q "theta 18.000  window 1 " "$tmp/stop.log"
 rank=$(pgrep -P $pid -f "repose sweep" | head -1)
 [[ -n $rank ]] || { echo "no rank process under mpirun $pid"; cat "$tmp/stop.log"; exit 1; }
 kill -USR1 "$rank"

@@ -33,7 +33,7 @@ export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
 pid=$!
 for kill in 1 2 3; do
   # The first checkpoint: wait for it however slow the machine is (the run itself gives up first).
-  for _ in $(seq 6000); do [[ -e $tmp/run.h5.checkpoint ]] && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+  await test -e "$tmp/run.h5.checkpoint"
   sleep "0.$((RANDOM % 5 + 1))"
   kill -9 $pid
   wait $pid 2>/dev/null && { echo "the run finished before kill $kill; make it longer"; exit 1; }

@@ -8,6 +8,7 @@
 #   test_sweep.sh REPOSE_BINARY
 set -euo pipefail
 repose=$1
+source "$(dirname "$0")/signal_when.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 { cat "$(dirname "$0")/small_sweep.toml"; printf '[output]\nfile = "%s"\n' "$tmp/sweep.h5"; } > "$tmp/sweep.toml"
@@ -51,6 +52,7 @@ grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"
 # has finished a window (every window is checkpointed), and resumed each time: the sweep ends with
 # the uninterrupted sweep's output, bit for bit.
 windows_logged() { grep -c "  window " "$tmp/killed.log" || true; }
+more_windows_than() { (( $(windows_logged) > $1 )); }
 # What --status says of the killed sweep is where its resume must begin.
 expect_resume() {
   "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --status > "$tmp/status" 2>&1 || { cat "$tmp/status"; exit 1; }
@@ -63,7 +65,7 @@ expect_resume() {
 pid=$!
 for kill in 1 2 3; do
   before=$(windows_logged)
-  for _ in $(seq 6000); do (( $(windows_logged) > before )) && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+  await more_windows_than "$before"
   sleep "$((RANDOM % 2)).$((RANDOM % 10))"
   if [[ $kill == 2 ]]; then  # the graceful stop: exit 128 + 15 with a message
     kill -TERM $pid
@@ -80,7 +82,7 @@ for kill in 1 2 3; do
 done
 # A fourth kill (SIGKILL) within the second bisection trial (10.5 deg, 6 windows), whose stage runs
 # on a pipeline of its own made from the bracket's flowing top: its resume continues that trial.
-for _ in $(seq 6000); do grep -q "theta 10.500  window 2 " "$tmp/killed.log" && break; kill -0 $pid 2>/dev/null || break; sleep 0.05; done
+await grep -q "theta 10.500  window 2 " "$tmp/killed.log"
 kill -9 $pid 2>/dev/null || true
 wait $pid 2>/dev/null && { echo "the sweep finished before the bisection kill; make it longer"; exit 1; }
 expect_resume

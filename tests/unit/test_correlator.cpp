@@ -52,12 +52,12 @@ Series integral(const Series& vel) {
   return pos;
 }
 
-// Plain estimators over every origin.
-double product(const Series& s, long lag) {
+// Plain estimators over every origin (and over the items i % thin == 0).
+double product(const Series& s, long lag, long thin = 1) {
   double sum = 0;
   long n = 0;
   for (std::size_t t = lag; t < s.size(); ++t)
-    for (std::size_t i = 0; i < s[t].size(); ++i, ++n) sum += s[t][i] * s[t - lag][i];
+    for (std::size_t i = 0; i < s[t].size(); i += thin, ++n) sum += s[t][i] * s[t - lag][i];
   return sum / n;
 }
 
@@ -67,23 +67,38 @@ long block_of(long lag, const MultipleTauSpec& spec) {
   for (; lag >= spec.points; lag /= spec.combine) b *= spec.combine;
   return b;
 }
+// Every how many items the level of a lag keeps.
+long thin_of(long lag, const MultipleTauSpec& spec) {
+  int level = 0;
+  for (long b = block_of(lag, spec); b > 1; b /= spec.combine) ++level;
+  return spec.thinned(level) ? spec.thin : 1;
+}
 
 // What a decimated level of block b sees: the samples b - 1, 2b - 1, ... (the last of each group).
 // The MSD over those origins, and the correlation of block displacements over b.
-double decimated_msd(const Series& s, long lag, long b) {
+double decimated_msd(const Series& s, long lag, long b, long thin = 1) {
   double sum = 0;
   long n = 0;
   for (long t = b - 1 + lag; t < long(s.size()); t += b)
-    for (std::size_t i = 0; i < s[t].size(); ++i, ++n) sum += (s[t][i] - s[t - lag][i]) * (s[t][i] - s[t - lag][i]);
+    for (std::size_t i = 0; i < s[t].size(); i += thin, ++n) sum += (s[t][i] - s[t - lag][i]) * (s[t][i] - s[t - lag][i]);
   return sum / n;
 }
-double block_velocities(const Series& pos, long lag, long b) {
+double block_velocities(const Series& pos, long lag, long b, long thin = 1) {
   double sum = 0;
   long n = 0;
   auto velocity = [&](long t, std::size_t i) { return (pos[t][i] - pos[t - b][i]) / double(b); };
   for (long t = b - 1 + lag + b; t < long(pos.size()); t += b)
-    for (std::size_t i = 0; i < pos[t].size(); ++i, ++n) sum += velocity(t, i) * velocity(t - lag, i);
+    for (std::size_t i = 0; i < pos[t].size(); i += thin, ++n) sum += velocity(t, i) * velocity(t - lag, i);
   return sum / n;
+}
+// What the store gives at a lag: the plain estimator below p, else the decimated one, each over
+// the items the lag's level keeps.
+double expected_msd(const Series& pos, long lag, const MultipleTauSpec& spec) {
+  return decimated_msd(pos, lag, block_of(lag, spec), thin_of(lag, spec));
+}
+double expected_vacf(const Series& pos, const Series& vel, long lag, const MultipleTauSpec& spec) {
+  const long b = block_of(lag, spec), thin = thin_of(lag, spec);
+  return b == 1 ? product(vel, lag, thin) : block_velocities(pos, lag, b, thin);
 }
 
 // Smooth signals: white noise filtered with a Gaussian of width 30 samples (correlation time ~60).
@@ -106,72 +121,84 @@ Series smooth(int samples, int items, unsigned seed) {
 // The analysis defaults on smooth sampled velocities whose displacement is their rectangle-rule
 // integral: C(t) equals the brute-force correlation of the block means exactly (and the plain
 // estimator below p), and lies within 1% of C(0) of the plain C(t) beyond; the MSD is the
-// decimated estimator at every lag.
+// decimated estimator at every lag; the thinned levels (lags >= 512) are those of every 8th item.
 TYPED_TEST(Correlator, ExactAgainstBruteForceAndWithinOnePercentForSmoothSignals) {
   const Series vel = smooth(4096, 200, 7), pos = integral(vel);
-  const MultipleTauSpec spec = AnalysisSpec{}.displacement;
-  const auto c = correlate<TypeParam>(pos, vel, spec);
-  const double scale = product(vel, 0);
-  const auto lags = c.vacf_lags();
-  const auto values = c.vacf(0);
-  ASSERT_EQ(lags.front(), 0);
-  EXPECT_GE(lags.back(), 2000);
-  for (std::size_t k = 0; k < lags.size(); ++k) {
-    const long b = block_of(lags[k], spec);
-    const double exact = b == 1 ? product(vel, lags[k]) : block_velocities(pos, lags[k], b);
-    EXPECT_NEAR(values[k], exact, 1e-5 * scale) << "lag " << lags[k];
-    if (lags[k] <= 1024) EXPECT_NEAR(values[k], product(vel, lags[k]), 1e-2 * scale) << "lag " << lags[k];
-  }
-  const auto msd_lags = c.msd_lags();
-  const auto msd = c.msd(0);
-  EXPECT_GE(msd_lags.back(), 2000);
-  for (std::size_t k = 0; k < msd_lags.size() && msd_lags[k] < long(pos.size()); ++k) {
-    const double exact = decimated_msd(pos, msd_lags[k], block_of(msd_lags[k], spec));
-    EXPECT_NEAR(msd[k], exact, 1e-5 * exact) << "lag " << msd_lags[k];
+  MultipleTauSpec unthinned = AnalysisSpec{}.displacement;
+  unthinned.thin = 1;
+  for (const MultipleTauSpec spec : {AnalysisSpec{}.displacement, unthinned}) {
+    const auto c = correlate<TypeParam>(pos, vel, spec);
+    const double scale = product(vel, 0);
+    const auto lags = c.vacf_lags();
+    const auto values = c.vacf(0);
+    ASSERT_EQ(lags.front(), 0);
+    EXPECT_GE(lags.back(), 2000);
+    ASSERT_EQ(thin_of(512, spec), spec.thin);
+    ASSERT_EQ(thin_of(511, spec), 1);
+    for (std::size_t k = 0; k < lags.size(); ++k) {
+      EXPECT_NEAR(values[k], expected_vacf(pos, vel, lags[k], spec), 1e-5 * scale) << "thin " << spec.thin << " lag " << lags[k];
+      // (the block bias, on all 200 items: thinned lags average 25, too few for a 1% check)
+      if (lags[k] <= 1024 && spec.thin == 1) EXPECT_NEAR(values[k], product(vel, lags[k]), 1e-2 * scale) << "lag " << lags[k];
+    }
+    const auto msd_lags = c.msd_lags();
+    const auto msd = c.msd(0);
+    EXPECT_GE(msd_lags.back(), 2000);
+    for (std::size_t k = 0; k < msd_lags.size() && msd_lags[k] < long(pos.size()); ++k) {
+      const double exact = expected_msd(pos, msd_lags[k], spec);
+      EXPECT_NEAR(msd[k], exact, 1e-5 * exact) << "thin " << spec.thin << " lag " << msd_lags[k];
+    }
   }
 }
 
-// Other p and m: the same exactness, and the store's size p + (L - 1)(p - p/m) values per component.
+// Other p, m and thinning: the same exactness, and the store's size: p + (L - 1)(p - p/m) values
+// per component and item (+ p sampled velocities), the thinned levels' for 1 item in `thin`.
 TYPED_TEST(Correlator, OtherPointsAndCombineAreExactToo) {
-  const Series vel = smooth(3000, 40, 11), pos = integral(vel);
-  for (const MultipleTauSpec spec : {MultipleTauSpec{16, 2, 6}, MultipleTauSpec{12, 4, 4}, MultipleTauSpec{6, 3, 5}}) {
+  const Series vel = smooth(3000, 41, 11), pos = integral(vel);
+  for (const MultipleTauSpec spec : {MultipleTauSpec{16, 2, 6}, MultipleTauSpec{12, 4, 4}, MultipleTauSpec{6, 3, 5},
+                                     MultipleTauSpec{8, 2, 9, 3, 4}, MultipleTauSpec{6, 3, 5, 1, 3}}) {
     const auto c = correlate<TypeParam>(pos, vel, spec);
-    const std::size_t values = 2 * spec.points + (spec.levels - 1) * (spec.points - spec.points / spec.combine);
-    EXPECT_EQ(c.bytes_per_item(), sizeof(float) * values);  // + p sampled velocities
+    const std::size_t q = spec.points - spec.points / spec.combine, items = 41, kept = (items + spec.thin - 1) / spec.thin;
+    const int full = spec.first_thinned();
+    EXPECT_EQ(c.bytes(), sizeof(float) * (items * (2 * spec.points + (full - 1) * q) + kept * (spec.levels - full) * q));
+    const std::string what = "p " + std::to_string(spec.points) + " m " + std::to_string(spec.combine) + " thin " + std::to_string(spec.thin);
     const auto lags = c.msd_lags();
     const auto msd = c.msd(0);
     for (std::size_t k = 0; k < lags.size(); ++k) {
-      const double exact = decimated_msd(pos, lags[k], block_of(lags[k], spec));
-      EXPECT_NEAR(msd[k], exact, 1e-5 * exact) << "p " << spec.points << " m " << spec.combine << " lag " << lags[k];
+      const double exact = expected_msd(pos, lags[k], spec);
+      EXPECT_NEAR(msd[k], exact, 1e-5 * exact) << what << " lag " << lags[k];
     }
     const auto vlags = c.vacf_lags();
     const auto vacf = c.vacf(0);
-    for (std::size_t k = 0; k < vlags.size(); ++k) {
-      const long b = block_of(vlags[k], spec);
-      const double exact = b == 1 ? product(vel, vlags[k]) : block_velocities(pos, vlags[k], b);
-      EXPECT_NEAR(vacf[k], exact, 1e-5 * product(vel, 0)) << "p " << spec.points << " m " << spec.combine << " lag " << vlags[k];
-    }
+    for (std::size_t k = 0; k < vlags.size(); ++k)
+      EXPECT_NEAR(vacf[k], expected_vacf(pos, vel, vlags[k], spec), 1e-5 * product(vel, 0)) << what << " lag " << vlags[k];
   }
 }
 
 TYPED_TEST(Correlator, BallisticMotionIsExactAtEveryLag) {
-  // z = v t: MSD = <v^2> t^2 and C(t) = <v^2> (a block velocity of a uniform motion is v).
+  // z = v t: MSD = <v^2> t^2 and C(t) = <v^2> (a block velocity of a uniform motion is v), <v^2>
+  // over the items the lag's level keeps.
   const int items = 64, samples = 3000;
+  const MultipleTauSpec spec = AnalysisSpec{}.displacement;
   std::mt19937 rng(5);
   std::normal_distribution<double> gauss(0, 1);
   std::vector<double> v(items);
-  double v2 = 0;
-  for (double& x : v) { x = 0.01 * gauss(rng); v2 += x * x / items; }
+  for (double& x : v) x = 0.01 * gauss(rng);
+  const auto v2 = [&](long lag) {
+    double sum = 0, n = 0;
+    for (int i = 0; i < items; i += int(thin_of(lag, spec)), ++n) sum += v[i] * v[i];
+    return sum / n;
+  };
   Series pos(samples, std::vector<double>(items)), vel = pos;
   for (int t = 0; t < samples; ++t)
     for (int i = 0; i < items; ++i) { pos[t][i] = v[i] * t; vel[t][i] = v[i]; }
-  const auto c = correlate<TypeParam>(pos, vel, AnalysisSpec{}.displacement);
+  const auto c = correlate<TypeParam>(pos, vel, spec);
   const auto lags = c.msd_lags();
   for (std::size_t k = 0; k < lags.size(); ++k) {
     const double t = double(lags[k]);
-    EXPECT_NEAR(c.msd(0)[k], v2 * t * t, 2e-6 * v2 * t * t + 1e-12) << "lag " << t;
+    EXPECT_NEAR(c.msd(0)[k], v2(lags[k]) * t * t, 2e-6 * v2(lags[k]) * t * t + 1e-12) << "lag " << t;
   }
-  for (double x : c.vacf(0)) EXPECT_NEAR(x, v2, 1e-5 * v2);
+  const auto vlags = c.vacf_lags();
+  for (std::size_t k = 0; k < vlags.size(); ++k) EXPECT_NEAR(c.vacf(0)[k], v2(vlags[k]), 1e-5 * v2(vlags[k])) << "lag " << vlags[k];
 }
 
 TYPED_TEST(Correlator, DiffusiveMotionMatchesTheEstimatorsExpectation) {
@@ -255,10 +282,12 @@ PairCorrelator::Sample sample_of(const std::map<std::uint64_t, std::array<double
   return PairCorrelator::Sample::quantised(keys, forces);
 }
 
-// sum over pairs in contact at both ends of f(t) . f(t - lag), part 0 total, 1 normal.
-double pair_product(const PairSeries& s, long t, long lag, int part) {
+// sum over pairs in contact at both ends of f(t) . f(t - lag), part 0 total, 1 normal (over the
+// pairs kept by thinning).
+double pair_product(const PairSeries& s, long t, long lag, int part, int thin) {
   double sum = 0;
   for (const auto& [key, f] : s[t]) {
+    if (thin > 1 && !PairCorrelator::keeps(key, thin)) continue;
     const auto old = s[t - lag].find(key);
     if (old == s[t - lag].end()) continue;
     for (int d = 3 * part; d < 3 * part + 3; ++d) sum += f[d] * old->second[d];
@@ -267,10 +296,10 @@ double pair_product(const PairSeries& s, long t, long lag, int part) {
 }
 
 // A decimated level of block b sees the samples b - 1, 2b - 1, ...: the plain estimator over them.
-double decimated_pairs(const PairSeries& s, long lag, long b, int part) {
+double decimated_pairs(const PairSeries& s, long lag, long b, int part, int thin = 1) {
   double sum = 0;
   long n = 0;
-  for (long t = b - 1 + lag; t < long(s.size()); t += b, ++n) sum += pair_product(s, t, lag, part);
+  for (long t = b - 1 + lag; t < long(s.size()); t += b, ++n) sum += pair_product(s, t, lag, part, thin);
   return sum / double(n);
 }
 
@@ -279,22 +308,34 @@ void expect_pair_correlation(const PairCorrelator& c, const PairSeries& s, const
   ASSERT_EQ(lags.back(), (spec.points - 1) * block_of(lags.back(), spec)) << "the longest lag is reached";
   for (int part = 0; part < 2; ++part) {
     const auto f = c.normalised(part);
-    const double zero = decimated_pairs(s, 0, 1, part);
-    for (std::size_t k = 0; k < lags.size(); ++k)  // 16-bit forces: exact to ~1e-6 of F(0) here
-      EXPECT_NEAR(f[k], decimated_pairs(s, lags[k], block_of(lags[k], spec), part) / zero, 2e-5)
-          << "p " << spec.points << " m " << spec.combine << " part " << part << " lag " << lags[k];
+    for (std::size_t k = 0; k < lags.size(); ++k) {  // 16-bit forces: exact to ~1e-6 of F(0) here
+      const int thin = int(thin_of(lags[k], spec));  // a thinned level: over its pairs, by their own F(0)
+      EXPECT_NEAR(f[k], decimated_pairs(s, lags[k], block_of(lags[k], spec), part, thin) / decimated_pairs(s, 0, 1, part, thin), 2e-5)
+          << "p " << spec.points << " m " << spec.combine << " thin " << thin << " part " << part << " lag " << lags[k];
+    }
   }
 }
 
 TEST(PairCorrelatorTest, ExactAgainstBruteForceAtEveryLag) {
   const PairSeries s = contacts(1500, 3);
-  for (const MultipleTauSpec spec : {AnalysisSpec{}.force, MultipleTauSpec{16, 2, 5}, MultipleTauSpec{12, 4, 3}, MultipleTauSpec{6, 3, 4}}) {
+  for (const MultipleTauSpec spec : {AnalysisSpec{}.force, MultipleTauSpec{16, 2, 5}, MultipleTauSpec{12, 4, 3}, MultipleTauSpec{6, 3, 4},
+                                     MultipleTauSpec{6, 3, 4, 1, 2}}) {
     PairCorrelator c(spec);
-    std::size_t most = 0;
-    for (const auto& row : s) { c.push(sample_of(row)); most = std::max(most, row.size()); }
+    std::size_t most = 0, most_kept = 0;
+    for (const auto& row : s) {
+      c.push(sample_of(row));
+      most = std::max(most, row.size());
+      most_kept = std::max<std::size_t>(most_kept, std::count_if(row.begin(), row.end(), [&](const auto& kv) { return PairCorrelator::keeps(kv.first, spec.thin); }));
+    }
     expect_pair_correlation(c, s, spec);
-    const std::size_t lists = spec.points + (spec.levels - 1) * (spec.points - spec.points / spec.combine);
-    EXPECT_LE(c.bytes(), lists * (most * 20 + 16)) << "the compact store keeps p + (L - 1)(p - p/m) lists";
+    const std::size_t q = spec.points - spec.points / spec.combine, full = spec.points + (spec.first_thinned() - 1) * q;
+    const std::size_t thinned = (spec.levels - spec.first_thinned()) * q;
+    EXPECT_LE(c.bytes(), full * (most * 20 + 16) + thinned * (most_kept * 20 + 16))
+        << "the compact store keeps p + (L - 1)(p - p/m) lists, the thinned levels' of the kept pairs only";
+    if (spec.thin > 1) {  // about 1 pair in thin
+      EXPECT_LT(most_kept * spec.thin, 2 * most);
+      EXPECT_GT(2 * most_kept * spec.thin, most);
+    }
   }
 }
 
