@@ -27,6 +27,8 @@ thermo_every = 500
 snapshot_every = 1000
 [analysis]
 correlate_every = 50
+msd_thin_level = 2
+msd_thin = 7
 force_every = 50
 pf_every = 500
 profile_every = 500
@@ -38,8 +40,10 @@ export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
 grep -q "2 MPI ranks" "$tmp/two.log" || { echo "the 2-rank log does not name its decomposition"; cat "$tmp/two.log"; exit 1; }
 grep -q "analysis time:.* gather [0-9.]* s;" "$tmp/two.log" || { echo "the 2-rank log does not time the sample gather"; cat "$tmp/two.log"; exit 1; }
 (( $(grep -c "shared out over 2 MPI ranks by particle id" "$tmp/two.log") == 2 )) || { echo "MSD, C(t) and F(t) are not shared out"; cat "$tmp/two.log"; exit 1; }
-# Rank 0 holds half the MSD and C(t) store (552 bytes per particle at the defaults, thinned rows included).
-grep -q "correlator memory per flowing particle of the scene, held by rank 0 of 2: msd+vacf 276 B" "$tmp/two.log" ||
+# Rank 0 holds half the MSD and C(t) store: its 600 particles' levels 0 and 1 (20 x 12 bytes and
+# 24 of origins each) and 86 of the 172 rows of the 13 levels thinned to 1 in 7 (4 x 12 bytes
+# each): (600 x 264 + 86 x 624) / 1200 = 176 bytes per particle of the scene.
+grep -q "correlator memory per flowing particle of the scene, held by rank 0 of 2: msd+vacf 176 B" "$tmp/two.log" ||
   { echo "rank 0 does not hold half the store"; cat "$tmp/two.log"; exit 1; }
 # Half the run on 2 ranks, the rest on one process; half on one process, the rest on 3 ranks.
 "${mpiexec[@]}" -np 2 "$repose" run "$tmp/run.toml" --set run.steps=1500 --set output.file=\"$tmp/a.h5\" > "$tmp/a1.log" 2>&1 || { cat "$tmp/a1.log"; exit 1; }
