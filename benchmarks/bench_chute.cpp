@@ -1,7 +1,8 @@
 // Whole-run benchmark of the paper's chute: Repose against LAMMPS (Debian's lmp, gran/hooke/history)
 // and, where installed, LIGGGHTS (hooke/stiffness, tangential history) on the same initial
 // configuration, same machine, same run. Prints particle-steps per second (flowing particles x
-// steps / wall time of the step loop) for Repose on Serial (1 core) and OpenMP (all threads), the
+// steps / wall time of the step loop) for Repose on Serial (1 core) and OpenMP (all threads, with
+// and without the energy ledger), the
 // peers on 1 and 2 MPI ranks, the ratios, the largest position difference from LAMMPS on 1 rank at
 // the end (the error column), and Repose's memory per particle.
 //
@@ -163,6 +164,9 @@ int main(int argc, char** argv) {
 
   const Timing serial = time_repose<Kokkos::Serial>(s, start.particles, a.steps, a.n);
   const Timing openmp = time_repose<Kokkos::DefaultExecutionSpace>(s, start.particles, a.steps, a.n);
+  EngineSetup lean = s;
+  lean.energy_ledger = false;  // run.energy_ledger = false: the same trajectory, no dissipation booked
+  const Timing openmp_lean = time_repose<Kokkos::DefaultExecutionSpace>(lean, start.particles, a.steps, a.n);
   const PeerRun l1 = time_peer(a, "lammps", a.lammps, a.input, data, 1, a.n, scene.floor_z);
   const PeerRun l2 = time_peer(a, "lammps", a.lammps, a.input, data, 2, a.n, scene.floor_z);
   std::vector<PeerRun> liggghts;
@@ -180,7 +184,11 @@ int main(int argc, char** argv) {
   char name[64];
   std::snprintf(name, sizeof name, "Repose %s (%d threads)", Kokkos::DefaultExecutionSpace::name(), threads);
   std::printf("%-34s %14.4g %10.2f %14.3g\n", name, openmp.rate, openmp.rate / l1.rate, max_difference(openmp.final_state, l1, s.box));
-  std::printf("ratio Repose(%d threads) / LAMMPS(2 ranks) = %.2f\n", threads, openmp.rate / l2.rate);
+  std::snprintf(name, sizeof name, "Repose %s (%d thr.), no ledger", Kokkos::DefaultExecutionSpace::name(), threads);
+  std::printf("%-34s %14.4g %10.2f %14.3g\n", name, openmp_lean.rate, openmp_lean.rate / l1.rate,
+              max_difference(openmp_lean.final_state, l1, s.box));
+  std::printf("ratio Repose(%d threads) / LAMMPS(2 ranks) = %.2f (%.2f without the energy ledger)\n", threads, openmp.rate / l2.rate,
+              openmp_lean.rate / l2.rate);
   if (liggghts.size() == 2)
     std::printf("ratio Repose(%d threads) / LIGGGHTS(2 ranks) = %.2f\n", threads, openmp.rate / liggghts[1].rate);
   std::printf("Repose memory: %.0f bytes per particle (all state, neighbour list and contact history)\n",

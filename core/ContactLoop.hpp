@@ -61,7 +61,9 @@ struct WallSet {
   PlaneWall wall[max_walls];
 };
 
-template <class Space, class Law, bool HasWalls>
+// Ledger = false (EngineSetup::energy_ledger): the dissipated energy is not booked, and the
+// kernel carries none of the sums it needs; forces and trajectory are the same bit for bit.
+template <class Space, class Law, bool HasWalls, bool Ledger = true>
 struct ContactKernel {
   template <class T> using View = Kokkos::View<T, Kokkos::LayoutRight, typename Space::memory_space>;
   Particles<Space> p;
@@ -118,7 +120,7 @@ struct ContactKernel {
     store3(p.torque, i, acc.torque);
     stats.elastic(i, 0) = acc.energy_n;
     stats.elastic(i, 1) = acc.energy_t;
-    if (advance) book_dissipation(i, acc);
+    if constexpr (Ledger) if (advance) book_dissipation(i, acc);
     for (int d = 0; d < 3; ++d) stats.contacts(i, d) = acc.contacts[d];
     stats.max_overlap(i) = acc.max_overlap;
   }
@@ -160,12 +162,14 @@ struct ContactKernel {
     const ContactForce c = Law::evaluate(params, dt, g, s, advance);
     if constexpr (Law::has_history) store_spring(list.shear, i, k, s);
     const Vec3 tor = g.rinv * cross(del, c.ft);
-    const Vec3 tor_d = g.rinv * cross(del, c.fd_t);
     const double ri = i_first ? ra : rb;
-    if (i_first) { acc.f += c.f; acc.ft += c.ft; acc.fd_n += c.fd_n; acc.fd_t += c.fd_t; }
-    else         { acc.f -= c.f; acc.ft -= c.ft; acc.fd_n -= c.fd_n; acc.fd_t -= c.fd_t; }
+    if (i_first) acc.f += c.f; else acc.f -= c.f;
     acc.torque -= ri * tor;
-    acc.td_t -= ri * tor_d;
+    if constexpr (Ledger) {
+      if (i_first) { acc.ft += c.ft; acc.fd_n += c.fd_n; acc.fd_t += c.fd_t; }
+      else         { acc.ft -= c.ft; acc.fd_n -= c.fd_n; acc.fd_t -= c.fd_t; }
+      acc.td_t -= ri * (g.rinv * cross(del, c.fd_t));
+    }
     if constexpr (Law::has_rolling) acc.torque += i_first ? c.torque_roll : -c.torque_roll;
     const bool partner_frozen = p.flag(j) == Frozen;
     if (i_first || partner_frozen) acc.add_owned(c);   // each pair's energies counted once
@@ -205,11 +209,13 @@ struct ContactKernel {
     const ContactForce c = Law::evaluate(pw.params, dt, g, s, advance);
     if constexpr (Law::has_history) store_spring(stats.wall_shear, i, w, s);
     acc.f += c.f;
-    acc.ft += c.ft;
-    acc.fd_n += c.fd_n;
-    acc.fd_t += c.fd_t;
     acc.torque -= ri * (g.rinv * cross(g.del, c.ft));
-    acc.td_t -= ri * (g.rinv * cross(g.del, c.fd_t));
+    if constexpr (Ledger) {
+      acc.ft += c.ft;
+      acc.fd_n += c.fd_n;
+      acc.fd_t += c.fd_t;
+      acc.td_t -= ri * (g.rinv * cross(g.del, c.fd_t));
+    }
     if constexpr (Law::has_rolling) acc.torque += c.torque_roll;
     acc.add_owned(c);
     ++acc.contacts[1];

@@ -66,6 +66,9 @@ struct EngineSetup {
   double viscous_drag = 0.0;
   int check_every = 100;               // steps between overlap checks (NaN is checked every step)
   int sort_every = 20;                 // neighbour builds between spatial sorts of the particles; 0: never
+  // false: the soft-sphere engine books no dissipated energy (its kernel skips the sums, about
+  // 15% of its time); the trajectory is the same bit for bit, the log's ledger column says "off".
+  bool energy_ledger = true;
   ParallelSetup parallel;
 };
 

@@ -271,6 +271,9 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   tr.get("thermo_every", c.thermo_every, 1, 2e9);
   tr.get("check_every", s.check_every, 1, 2e9);
   tr.get("sort_every", s.sort_every, 0, 2e9);
+  tr.get("energy_ledger", s.energy_ledger);
+  if (!s.energy_ledger && s.engine != "soft")
+    tr.fail("energy_ledger", "is false, but engine.kind = '" + s.engine + "': only the soft-sphere engine runs without its ledger");
   tr.choice("backend", c.backend, {"default", "serial", "openmp", "cuda"});
   if (s.engine != "soft" && c.backend == "cuda")
     tr.fail("backend", "is 'cuda', but engine.kind = '" + s.engine + "' runs on the host (use 'serial' or 'openmp')");
@@ -380,6 +383,8 @@ std::string describe(const RunConfig& c) {
     << "\nrun: dt = " << s.dt << ", steps = " << c.steps << ", skin = " << s.skin << " (rebuild at half the skin)"
     << ", thermo every " << c.thermo_every << ", overlap check every " << s.check_every
     << ", spatial sort every " << s.sort_every << " neighbour builds"
+    << "\nenergy ledger: " << (s.energy_ledger ? "on (dissipation booked by kind; the log's ledger column is the energy balance residual)"
+                                                : "off (run.energy_ledger = false: no dissipation booked, the log's ledger column says off)")
     << "\ncoordination: z counts overlapping pairs per flowing particle; z_flowing without and z_all with base contacts"
     << "\nparallel: under mpirun the box is split into px x py subdomains in x, y ("
     << (s.parallel.grid[0] ? std::to_string(s.parallel.grid[0]) + " x " + std::to_string(s.parallel.grid[1]) : std::string("chosen from the rank count"))

@@ -126,7 +126,7 @@ class Progress {
 };
 
 // t0: the first row, per particle (thermo_of_row).
-std::string log_line(const Thermo& t, const Thermo& t0, double rate) {
+std::string log_line(const Thermo& t, const Thermo& t0, double rate, bool ledger) {
   const double n = std::max(1, t.n_flowing);
   const double dissipated = (t.diss_normal + t.diss_tangential + t.diss_sliding) / n - (t0.diss_normal + t0.diss_tangential + t0.diss_sliding);
   const double residual = dissipated > 0 ? (t.total() / n - t0.total()) / dissipated : 0.0;
@@ -134,7 +134,9 @@ std::string log_line(const Thermo& t, const Thermo& t0, double rate) {
   o << "step " << std::setw(9) << t.step << "  t " << std::fixed << std::setprecision(3) << std::setw(9) << t.time
     << std::scientific << std::setprecision(4) << "  KE/N " << t.ke_trans / n << "  rot/N " << t.ke_rot / n
     << std::fixed << std::setprecision(3) << "  z " << t.z_flowing << " (" << t.z_all << " with base)"
-    << std::scientific << std::setprecision(2) << "  ledger " << residual << "  " << rate << " p-steps/s";
+    << std::scientific << std::setprecision(2) << "  ledger ";
+  if (ledger) o << residual; else o << "off";
+  o << "  " << rate << " p-steps/s";
   return o.str();
 }
 
@@ -288,7 +290,7 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
       out.flush();
       if (root) progress.clear();
       const double elapsed = std::chrono::duration<double>(now - start).count();
-      log << log_line(t, t0, rate) << "  ETA " << eta(elapsed * (c.steps - done) / double(done - first)) << "\n" << std::flush;
+      log << log_line(t, t0, rate, c.setup.energy_ledger) << "  ETA " << eta(elapsed * (c.steps - done) / double(done - first)) << "\n" << std::flush;
       summary.last = t;
       if ((c.snapshot_every > 0 && done % c.snapshot_every == 0) || done == c.steps)
         frames.append(out, engine.owned_particles(), done, done * c.setup.dt);

@@ -114,7 +114,9 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
       domain_->sum(t.sum, ThermoSums::count);
       t.max_overlap = domain_->max(t.max_overlap);
     }
-    return finish_thermo(t, step_, setup_.dt);
+    Thermo th = finish_thermo(t, step_, setup_.dt);
+    if (!setup_.energy_ledger) th.diss_normal = th.diss_tangential = th.diss_sliding = std::nan("");  // not booked
+    return th;
   }
   HostParticles host_state() const override {
     return domain_ ? gather_particles(owned_particles(), domain_->decomposition().comm) : owned_particles();
@@ -221,8 +223,13 @@ class SoftSphereEngine final : public Engine, public SampleSource<Space> {
   void compute_forces(bool advance = true, bool record = false) {
     if (record && (stats_.pair_force.extent(0) != list_.neigh.extent(0) || stats_.pair_force.extent(1) != list_.neigh.extent(1)))
       stats_.pair_force = decltype(stats_.pair_force)("pair_force", list_.neigh.extent(0), list_.neigh.extent(1));
-    ContactKernel<Space, Law, HasWalls>{p_,    list_, stats_, setup_.params, walls_, setup_.box, setup_.gravity.vector(),
-                                        setup_.dt, setup_.viscous_drag, advance, record}.run();
+    if (setup_.energy_ledger) run_kernel<true>(advance, record);
+    else run_kernel<false>(advance, record);
+  }
+  template <bool Ledger>
+  void run_kernel(bool advance, bool record) {
+    ContactKernel<Space, Law, HasWalls, Ledger>{p_, list_, stats_, setup_.params, walls_, setup_.box, setup_.gravity.vector(),
+                                                setup_.dt, setup_.viscous_drag, advance, record}.run();
   }
   void check_overlaps() {
     WorstOverlap w = worst_overlap(p_, stats_);

@@ -31,6 +31,9 @@ TEST(Config, DefaultsAreThePapersModel) {
   EXPECT_EQ(c.setup.params.mu, 0.5);
   EXPECT_FALSE(c.setup.params.limit_damping);
   EXPECT_EQ(c.setup.dt, 1e-4);
+  EXPECT_TRUE(c.setup.energy_ledger);
+  EXPECT_NE(describe(c).find("energy ledger: on"), std::string::npos);
+  EXPECT_NE(describe(parse_config("[run]\nenergy_ledger = false\n", "off.toml")).find("energy ledger: off"), std::string::npos);
   EXPECT_NE(describe(c).find("gamma_t = 25 (= gamma_n/2, LAMMPS' default)"), std::string::npos) << describe(c);
 }
 
@@ -55,6 +58,9 @@ TEST(Config, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("[contact]\nfriction = false\nmu_roll = 0.1\n").find("bad.toml:3: key 'contact.mu_roll' needs friction = true"),
             std::string::npos);
   EXPECT_NE(error_of("[parallel]\npx = 2\n").find("bad.toml:2: key 'parallel.px' is given without parallel.py"), std::string::npos);
+  EXPECT_NE(error_of("[engine]\nkind = \"hybrid\"\n[run]\nenergy_ledger = false\n")
+                .find("bad.toml:4: key 'run.energy_ledger' is false, but engine.kind = 'hybrid'"),
+            std::string::npos);
 }
 
 TEST(Config, LoadedAndReplicatedScenes) {

@@ -84,6 +84,41 @@ TYPED_TEST(Conservation, EnergyLedgerClosesAtSecondOrder) {
   EXPECT_LT(fine, 0.35 * coarse) << "coarse " << coarse << " fine " << fine;
 }
 
+// Switching the ledger off (run.energy_ledger = false) removes only its bookkeeping: the same
+// chute gives the same positions, velocities and spins to the last bit, and its thermo reports the
+// dissipation as not booked (NaN).
+TYPED_TEST(Conservation, LedgerOffLeavesTheTrajectoryUnchanged) {
+  ChuteSpec spec;
+  spec.lx = 6; spec.ly = 5; spec.n_flowing = 150; spec.seed = 3;
+  const Scene scene = build_chute(spec);
+  EngineSetup s;
+  s.box = scene.box;
+  s.walls = scene.walls(s.params);
+  s.gravity = {1.0, 24.0};
+  auto with = make_engine<TypeParam>(s, scene.particles);
+  s.energy_ledger = false;
+  auto without = make_engine<TypeParam>(s, scene.particles);
+  with->run(8000);
+  without->run(8000);
+  const HostParticles a = with->host_state(), b = without->host_state();
+  int moved = 0;
+  for (int i = 0; i < a.n; ++i)
+    for (int d = 0; d < 3; ++d) {
+      ASSERT_EQ(a.x(i, d), b.x(i, d)) << "particle " << i;
+      ASSERT_EQ(a.v(i, d), b.v(i, d)) << "particle " << i;
+      ASSERT_EQ(a.omega(i, d), b.omega(i, d)) << "particle " << i;
+      moved += a.x(i, d) != scene.particles.x(i, d);
+    }
+  EXPECT_GT(moved, 300);  // the fill has fallen and flows: the comparison is not of a still scene
+  const Thermo on = with->thermo(), off = without->thermo();
+  EXPECT_GT(on.diss_normal, 0.0);
+  EXPECT_GT(on.diss_sliding, 0.0);
+  EXPECT_TRUE(std::isnan(off.diss_normal));  // not booked, and the thermo says so
+  EXPECT_TRUE(std::isnan(off.diss_tangential));
+  EXPECT_TRUE(std::isnan(off.diss_sliding));
+  EXPECT_EQ(on.elastic, off.elastic);
+}
+
 // A sphere resting on a flat wall under tilted gravity (mu = 0.2, so rolling below
 // tan(theta) = 7/2 mu = 0.7, about 35 degrees).
 template <class Space>
