@@ -53,14 +53,25 @@ TYPED_TEST(Conservation, ElasticGasConservesEnergy) {
   EXPECT_LT(fine, coarse / 6) << "coarse " << coarse << " fine " << fine;
 }
 
-// The ledger on a frictional flow: E = kinetic + rotational + gravitational + elastic + dissipated
-// stays constant up to the integrator's error, which shrinks about 4x when dt halves.
-template <class Space>
-double ledger_residual(const Scene& scene, double dt, double time) {
+// A small frictional chute (150 spheres on a 6 x 5 base) at 24 degrees, and its setup.
+Scene small_chute() {
+  ChuteSpec spec;
+  spec.lx = 6; spec.ly = 5; spec.n_flowing = 150; spec.seed = 3;
+  return build_chute(spec);
+}
+EngineSetup setup_at_24(const Scene& scene) {
   EngineSetup s;
   s.box = scene.box;
   s.walls = scene.walls(s.params);
   s.gravity = {1.0, 24.0};
+  return s;
+}
+
+// The ledger on a frictional flow: E = kinetic + rotational + gravitational + elastic + dissipated
+// stays constant up to the integrator's error, which shrinks about 4x when dt halves.
+template <class Space>
+double ledger_residual(const Scene& scene, double dt, double time) {
+  EngineSetup s = setup_at_24(scene);
   s.dt = dt;
   auto engine = make_engine<Space>(s, scene.particles);
   engine->run(long(0.5 / dt));  // let the fill collapse onto the base first
@@ -75,9 +86,7 @@ double ledger_residual(const Scene& scene, double dt, double time) {
 }
 
 TYPED_TEST(Conservation, EnergyLedgerClosesAtSecondOrder) {
-  ChuteSpec spec;
-  spec.lx = 6; spec.ly = 5; spec.n_flowing = 150; spec.seed = 3;
-  const Scene scene = build_chute(spec);
+  const Scene scene = small_chute();
   const double coarse = ledger_residual<TypeParam>(scene, 2e-4, 1.0);
   const double fine = ledger_residual<TypeParam>(scene, 1e-4, 1.0);
   EXPECT_LT(coarse, 2e-3) << "coarse " << coarse << " fine " << fine;
@@ -88,13 +97,8 @@ TYPED_TEST(Conservation, EnergyLedgerClosesAtSecondOrder) {
 // chute gives the same positions, velocities and spins to the last bit, and its thermo reports the
 // dissipation as not booked (NaN).
 TYPED_TEST(Conservation, LedgerOffLeavesTheTrajectoryUnchanged) {
-  ChuteSpec spec;
-  spec.lx = 6; spec.ly = 5; spec.n_flowing = 150; spec.seed = 3;
-  const Scene scene = build_chute(spec);
-  EngineSetup s;
-  s.box = scene.box;
-  s.walls = scene.walls(s.params);
-  s.gravity = {1.0, 24.0};
+  const Scene scene = small_chute();
+  EngineSetup s = setup_at_24(scene);
   auto with = make_engine<TypeParam>(s, scene.particles);
   s.energy_ledger = false;
   auto without = make_engine<TypeParam>(s, scene.particles);
