@@ -6,7 +6,7 @@
 // peers on 1 and 2 MPI ranks, the ratios, the largest position difference from LAMMPS on 1 rank at
 // the end (the error column), and Repose's memory per particle.
 //
-//   bench_chute [--n 8000] [--steps 2000] [--prerun 80000] [--prerun-theta 0] [--lammps lmp] [--input chute.in]
+//   bench_chute [--n 8000] [--steps 2000] [--prerun 80000] [--prerun-theta 0] [--skin 0.1] [--lammps lmp] [--input chute.in]
 //               [--liggghts liggghts] [--liggghts-input chute.liggghts.in]   (--liggghts "": no LIGGGHTS rows)
 #include <Kokkos_Core.hpp>
 
@@ -33,6 +33,9 @@ struct Args {
   // The fill first collapses into a dense pile at prerun_theta (8 tau: the top falls ~13 d), then
   // the measured steps flow at 24 degrees.
   double prerun_theta = 0.0;
+  // Neighbour skin of Repose and the peers. It changes the trajectories at round-off level only
+  // (through the steps at which positions are wrapped into the box, and the peers' summation order).
+  double skin = 0.1;
   std::string lammps = REPOSE_LAMMPS, input = REPOSE_LAMMPS_INPUT, dir = "/tmp";
   std::string liggghts = REPOSE_LIGGGHTS, liggghts_input = REPOSE_LIGGGHTS_INPUT;
 };
@@ -45,6 +48,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--steps") a.steps = std::stol(v);
     else if (k == "--prerun") a.prerun = std::stol(v);
     else if (k == "--prerun-theta") a.prerun_theta = std::stod(v);
+    else if (k == "--skin") a.skin = std::stod(v);
     else if (k == "--lammps") a.lammps = v;
     else if (k == "--input") a.input = v;
     else if (k == "--liggghts") a.liggghts = v;
@@ -86,7 +90,7 @@ PeerRun time_peer(const Args& a, const char* tag, const std::string& code, const
   const std::string stem = a.dir + "/bench_" + tag + "_" + std::to_string(ranks);
   std::ostringstream vars;
   vars << "-var data " << data << " -var steps " << a.steps << " -var theta 24 -var out " << stem << ".dump -var perturb 0 -var floor "
-       << floor;
+       << floor << " -var skin " << a.skin;
   bench::run_lammps(code, input, ranks, stem + ".log", vars.str());
   return {bench::lammps_rate(stem + ".log", n_flowing), bench::read_lammps_dump(stem + ".dump")};
 }
@@ -145,6 +149,7 @@ int main(int argc, char** argv) {
   s.box = scene.box;
   s.walls = scene.walls(s.params);
   s.gravity = {1.0, 24.0};
+  s.skin = a.skin;
   std::printf("# chute %g x %g, %d flowing + %d base spheres; %ld steps at 24 deg measured after %ld steps at %g deg\n",
               spec.lx, spec.ly, a.n, scene.n_base, a.steps, a.prerun, a.prerun_theta);
   {

@@ -10,7 +10,7 @@
 // repeats the saved state KX x KY times in x and y (core/SceneEdits.hpp).
 //
 //   mpirun -np R bench_scaling [--n 32000] [--steps 1000] [--warmup 1000] [--plain] [--settle S] [--state FILE]
-//                              [--tile KX KY]
+//                              [--tile KX KY] [--skin 0.1]
 #include <mpi.h>
 
 #include <Kokkos_Core.hpp>
@@ -39,6 +39,7 @@ struct Args {
   bool plain = false;
   std::string state;
   int tile[2] = {1, 1};
+  double skin = 0.1;
 };
 
 Args parse(int argc, char** argv) {
@@ -54,6 +55,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--warmup") a.warmup = std::stol(v);
     else if (k == "--settle") a.settle = std::stol(v);
     else if (k == "--state") a.state = v;
+    else if (k == "--skin") a.skin = std::stod(v);
     else { std::fprintf(stderr, "bench_scaling: unknown option %s\n", k.c_str()); std::exit(2); }
   }
   return a;
@@ -74,6 +76,7 @@ int main(int argc, char** argv) {
     s.box = scene.box;
     s.walls = scene.walls(s.params);
     if (!a.plain) s.parallel.comm = MPI_COMM_WORLD;
+    s.skin = a.skin;
     using Chute = SoftSphereEngine<DefaultSpace, HookeHistory, true>;
     if (a.settle > 0) {
       EngineSetup heavy = s;
