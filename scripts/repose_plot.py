@@ -11,6 +11,7 @@ import os
 import sys
 
 import h5py
+import numpy as np
 import matplotlib
 
 matplotlib.use("Agg")
@@ -86,17 +87,20 @@ def main():
         ax.legend()
         save(fig, a.out, f"{stem}_coordination")
 
-        fig, ax = plt.subplots(figsize=(6, 4))
-        for k, lab in (("diss_normal", "normal damping"), ("diss_tangential", "tangential damping"),
-                       ("diss_sliding", "Coulomb sliding")):
-            ax.plot(t, th[k] - th[k][0], label=lab)
-        total = sum(th[k] for k in ("ke_trans", "ke_rot", "pe_grav", "elastic", "diss_normal",
-                                    "diss_tangential", "diss_sliding"))
-        ax.plot(t, total - total[0], "k--", label="ledger residual")
-        ax.set_xlabel(r"$t / \tau$")
-        ax.set_ylabel(r"energy per flowing particle $[m g d]$")
-        ax.legend()
-        save(fig, a.out, f"{stem}_energy_ledger")
+        if np.all(np.isnan(th["diss_normal"])):
+            print(f"{stem}: run.energy_ledger = false, no dissipation booked: no energy-ledger figure")
+        else:
+            fig, ax = plt.subplots(figsize=(6, 4))
+            for k, lab in (("diss_normal", "normal damping"), ("diss_tangential", "tangential damping"),
+                           ("diss_sliding", "Coulomb sliding")):
+                ax.plot(t, th[k] - th[k][0], label=lab)
+            total = sum(th[k] for k in ("ke_trans", "ke_rot", "pe_grav", "elastic", "diss_normal",
+                                        "diss_tangential", "diss_sliding"))
+            ax.plot(t, total - total[0], "k--", label="ledger residual")
+            ax.set_xlabel(r"$t / \tau$")
+            ax.set_ylabel(r"energy per flowing particle $[m g d]$")
+            ax.legend()
+            save(fig, a.out, f"{stem}_energy_ledger")
         if "analysis" in f:
             analysis_figures(f["analysis"], a.out, stem)
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end through the `repose` program: a tiny chute run writes a complete HDF5 file whose
 # /thermo rows and final particle count are what the configuration asked for; `repose plot` makes
-# the figures; a bad key exits 2 naming file, line and key, and leaves no output behind; the
+# the figures; the same run with run.energy_ledger = false gives the same positions and says the
+# ledger was off; a bad key exits 2 naming file, line and key, and leaves no output behind; the
 # version line and the output name the commit the binary was built from, as git sees the source.
 #   test_cli.sh REPOSE_BINARY SOURCE_DIR
 set -euo pipefail
@@ -59,6 +60,20 @@ fi
 for fig in kinetic_energy coordination energy_ledger msd correlations force_distribution profiles mu_of_I; do
   [[ -s $tmp/plots/tiny_$fig.png && -s $tmp/plots/tiny_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
 done
+# The same run without the energy ledger: the log and /thermo say it was off, the same final
+# positions to the last bit, and `repose plot` leaves out the ledger figure.
+OMP_PROC_BIND=false "$repose" run "$tmp/tiny.toml" --set gravity.theta=20.0 --set run.energy_ledger=false \
+  --set output.file=\"$tmp/lean.h5\" > "$tmp/lean.log" 2>&1 || { cat "$tmp/lean.log"; exit 1; }
+grep -q "energy ledger: off" "$tmp/lean.log" && grep -q "ledger off" "$tmp/lean.log" || { echo "ledger off not logged"; cat "$tmp/lean.log"; exit 1; }
+/usr/bin/python3 - "$tmp/tiny.h5" "$tmp/lean.h5" <<'PY'
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as on, h5py.File(sys.argv[2], "r") as off:
+    assert np.array_equal(on["particles/final/position"][()], off["particles/final/position"][()])
+    assert np.isnan(off["thermo/diss_normal"][()]).all() and np.isfinite(on["thermo/diss_normal"][()]).all()
+PY
+"$repose" plot "$tmp/lean.h5" --out "$tmp/lean_plots" > "$tmp/lean_plot.log"
+grep -q "no energy-ledger figure" "$tmp/lean_plot.log" || { echo "plot did not say the ledger was off"; cat "$tmp/lean_plot.log"; exit 1; }
+[[ -s $tmp/lean_plots/lean_kinetic_energy.png && ! -e $tmp/lean_plots/lean_energy_ledger.png ]] || { echo "lean figures wrong"; ls "$tmp/lean_plots"; exit 1; }
 printf '[contact]\nmu = "high"\n' > "$tmp/bad.toml"
 set +e
 "$repose" run "$tmp/bad.toml" > "$tmp/bad.log" 2>&1
