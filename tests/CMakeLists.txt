@@ -38,6 +38,9 @@ set_tests_properties(test_flow_rule PROPERTIES LABELS analysis)
 # The oscillation period of z(t) and the pile height from synthetic run outputs.
 add_test(NAME test_period COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_period.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_period PROPERTIES LABELS analysis)
+# The Bagnold fit, mu(I) and the momentum balance of sweep stages from synthetic closed-form profiles.
+add_test(NAME test_rheology COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_rheology.sh ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(test_rheology PROPERTIES LABELS analysis)
 # The size comparison table (KE, z, the oscillation's period and amplitude, tau_c) against known signals.
 add_test(NAME test_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_compare.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_compare PROPERTIES LABELS analysis)

@@ -1,0 +1,221 @@
+#!/usr/bin/env python3
+"""The rheology of a sweep's stages from their depth profiles (/analysis/profiles): the Bagnold
+profile, the local mu(I) and the momentum balance of a flow that is not quite steady.
+
+For every stage of the given `repose sweep` outputs (the final file, or the per-stage files a
+sweep under way writes, out/NAME.h5.stage_K.h5), with its profiles averaged over the whole stage:
+- the layer: phi_bulk, the median phi of the bins above 80% of the largest; the base and the
+  free surface where phi crosses phi_bulk / 2 (linear interpolation); h between them. The bulk
+  bins are those with phi >= 0.9 phi_bulk, away from both.
+- Bagnold (Silbert et al., PRE 64, 051302 (2001)): u(zeta) = u_0 + c (h^{3/2} - (h - zeta)^{3/2}),
+  zeta = z - base, fitted to the bulk bins (linear least squares). A constant inertial number
+  gives this profile; its I = 3/2 c d / sqrt(phi_bulk g cos theta) follows from
+  sigma_zz = phi rho_p g cos theta (h - zeta). u_surf is the fit at zeta = h, u_mean the
+  mass-weighted mean of every bin (sum phi u / sum phi): 3/5 of u_surf for the profile with u_0 = 0.
+- mu(I): the bulk bins' mean I and mu = |sigma_xz| / sigma_zz (the engine's, docs/analysis.md);
+  over the bins between 0.2 h and 0.8 h above the base (clear of the base's layering and of the
+  surface, where I grows without bound) of the stages that ended steady, mu = mu_s + b I by least squares,
+  theta_s = atan(mu_s) (a stage that ran into its window limit can average a flow far from
+  local equilibrium, such as the first stage's start from rest; the bins of one stage are not
+  independent, so the quoted errors are the fit's, a lower bound; mu(I) is concave, so a line
+  through I ~ 0.1 overestimates mu_s).
+- Momentum balance: the material above the centre z_0 of the lowest bulk bin feels gravity and
+  the stress at z_0 (contacts and momentum flux), so its mean velocity changes at
+  a = g (sin theta - mu(z_0) cos theta), and sigma_zz(z_0) = rho_p g cos theta (mass above z_0 per
+  area) holds without vertical acceleration. a_pred uses the stage's mu(z_0); a_meas is the slope
+  of the mean velocity above z_0 over the stage's windows (each window's profile from the
+  difference of the cumulative ones, mass and momentum per bin exactly), with its standard error;
+  a_pred's error is cos theta times the standard error of mu(z_0) over the windows (2 tau each,
+  taken as independent).
+  rho_p is returned in units of the density of a sphere of mass m and diameter d, 6 m / (pi d^3):
+  1 for the paper's spheres.
+Reduced units throughout: d = m = g = 1, as the configuration's defaults (docs/config.md).
+
+Usage: repose_rheology.py SWEEP.h5 [STAGE.h5 ...] [--out DIR] [--stem NAME]
+Writes DIR/NAME.txt (the table and the fit) and DIR/NAME.png."""
+import argparse
+import os
+import sys
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from repose_flow_rule import text  # noqa: E402
+
+
+def crossings(z, phi, level):
+    """The first rise of phi through level and its last fall, linearly interpolated."""
+    above = np.nonzero(phi >= level)[0]
+    lo, hi = above[0], above[-1]
+    base = z[lo] if lo == 0 else z[lo - 1] + (level - phi[lo - 1]) * (z[lo] - z[lo - 1]) / (phi[lo] - phi[lo - 1])
+    top = z[hi] if hi == len(z) - 1 else z[hi] + (phi[hi] - level) * (z[hi + 1] - z[hi]) / (phi[hi] - phi[hi + 1])
+    return base, top
+
+
+def layer(z, phi):
+    """(phi_bulk, base, top, the bulk bins' mask)."""
+    bulk = np.median(phi[phi > 0.8 * phi.max()])
+    base, top = crossings(z, phi, 0.5 * bulk)
+    return bulk, base, top, (phi >= 0.9 * bulk) & (z > base) & (z < top)
+
+
+def bagnold_fit(zeta, u, h):
+    """(u_0, c) of u = u_0 + c (h^1.5 - (h - zeta)^1.5) by least squares."""
+    shape = h ** 1.5 - np.clip(h - zeta, 0.0, None) ** 1.5
+    (u0, c), *_ = np.linalg.lstsq(np.column_stack([np.ones_like(zeta), shape]), u, rcond=None)
+    return u0, c
+
+
+def window_means(stage, b0):
+    """Per window of the stage, from the cumulative window profiles (mass ~ phi n and momentum
+    ~ u phi n per bin; the stress times n, whose one nonlinear part, M u_x u_z / V in the kinetic
+    stress, vanishes with u_z): the mean velocity of the bins above b0 (half of bin b0 counted)
+    and mu at b0."""
+    names = sorted(stage["windows"], key=lambda k: int(k.split("_")[1]))
+    means, mus, prev = [], [], (0.0, 0.0, 0.0)
+    for w in names:
+        p = stage["windows"][w]["analysis/profiles"]
+        n = float(p["samples"][()][0])
+        m = p["packing_fraction"][()] * n
+        cum = (m, p["velocity"][()][:, 0] * m, p["stress"][()][b0] * n)
+        dm, dp, ds = (c - q for c, q in zip(cum, prev))
+        weight = np.zeros_like(dm)
+        weight[b0 + 1:] = 1.0
+        weight[b0] = 0.5
+        means.append(np.sum(weight * dp) / np.sum(weight * dm))
+        mus.append(abs(ds[0, 2]) / ds[2, 2])
+        prev = cum
+    return np.array(means), np.array(mus)
+
+
+def slope(t, y):
+    """Least-squares slope and its standard error."""
+    if len(t) < 3:
+        return np.nan, np.nan
+    a = np.column_stack([t - t.mean(), np.ones_like(t)])
+    coef, res, *_ = np.linalg.lstsq(a, y, rcond=None)
+    resid = y - a @ coef
+    return coef[0], np.sqrt(resid @ resid / (len(t) - 2) / np.sum((t - t.mean()) ** 2))
+
+
+def stage_rheology(stage):
+    theta = float(stage.attrs["theta"])
+    p = stage["analysis/profiles"]
+    z, phi = p["z"][()], p["packing_fraction"][()]
+    u, s = p["velocity"][()][:, 0], p["stress"][()]
+    inertial, mu = p["inertial_number"][()], p["mu"][()]
+    bulk, base, top, band = layer(z, phi)
+    h = top - base
+    u0, c = bagnold_fit(z[band] - base, u[band], h)
+    th = np.radians(theta)
+    b0 = np.nonzero(band)[0][0]
+    core = band & (z - base > 0.2 * h) & (z - base < 0.8 * h)
+    dz = z[1] - z[0]
+    mass_above = dz * (0.5 * phi[b0] + phi[b0 + 1:].sum())  # per area, in units of rho_p
+    r = dict(theta=theta, outcome=text(stage.attrs.get("outcome", "")), windows=len(stage.get("windows", [])),
+             phi=bulk, h=h, u0=u0, u_surf=u0 + c * h ** 1.5, u_mean=np.sum(phi * u) / np.sum(phi),
+             I_bagnold=1.5 * c / np.sqrt(bulk * np.cos(th)), I=inertial[band].mean(), mu=mu[band].mean(),
+             mu_0=mu[b0], a_pred=np.sin(th) - mu[b0] * np.cos(th),
+             rho=s[b0, 2, 2] / (mass_above * np.cos(th)) / (6.0 / np.pi),
+             rms_fit=np.sqrt(np.mean((u[band] - u0 - c * (h ** 1.5 - (h - z[band] + base) ** 1.5)) ** 2)),
+             core_I=inertial[core], core_mu=mu[core], zeta=z - base, u_profile=u, phi_profile=phi)
+    r["a_meas"], r["a_err"], r["a_pred_err"] = np.nan, np.nan, np.nan
+    if r["windows"] >= 3:
+        t = stage["thermo/time"][()]
+        span = (t[-1] - t[0]) * len(t) / (len(t) - 1)
+        mid = t[0] + (np.arange(r["windows"]) + 0.5) * span / r["windows"]
+        means, mus = window_means(stage, b0)
+        r["a_meas"], r["a_err"] = slope(mid, means)
+        r["a_pred_err"] = np.cos(th) * np.std(mus, ddof=1) / np.sqrt(len(mus))
+    return r
+
+
+def stages_of(paths):
+    found = {}
+    for path in paths:
+        with h5py.File(path, "r") as f:
+            if "sweep" not in f:
+                sys.exit(f"repose_rheology: {path} is not a `repose sweep` output (no /sweep)")
+            for k in f["sweep"]:
+                if not k.startswith("stage_") or "analysis/profiles/velocity" not in f["sweep"][k]:
+                    continue
+                found[int(k.split("_")[1])] = stage_rheology(f["sweep"][k])
+    if not found:
+        sys.exit("repose_rheology: no stage with depth profiles in " + " ".join(paths))
+    return [found[k] for k in sorted(found)]
+
+
+def mu_of_i(rows):
+    """mu = mu_s + b I over the steady stages' bulk bins: (mu_s, b, their standard errors)."""
+    steady = [r for r in rows if r["outcome"] == "steady"] or rows
+    i = np.concatenate([r["core_I"] for r in steady])
+    m = np.concatenate([r["core_mu"] for r in steady])
+    a = np.column_stack([np.ones_like(i), i])
+    coef, *_ = np.linalg.lstsq(a, m, rcond=None)
+    resid = m - a @ coef
+    cov = np.linalg.inv(a.T @ a) * (resid @ resid) / max(len(m) - 2, 1)
+    return coef[0], coef[1], np.sqrt(cov[0, 0]), np.sqrt(cov[1, 1])
+
+
+def table(rows):
+    head = ("# stage theta outcome windows phi_bulk h u_surf u_mean/u_surf u_0 rms_fit/u_surf I_bagnold I mu "
+            "tan_theta mu(z0) a_pred a_pred_err a_meas a_meas_err rho_p/rho_sphere")
+    lines = [head]
+    for k, r in enumerate(rows):
+        lines.append(f"{k} {r['theta']:.3f} {r['outcome'].replace(' ', '_') or '-'} {r['windows']} {r['phi']:.4f} "
+                     f"{r['h']:.2f} {r['u_surf']:.3f} {r['u_mean'] / r['u_surf']:.4f} {r['u0']:.3f} "
+                     f"{r['rms_fit'] / r['u_surf']:.4f} {r['I_bagnold']:.4f} {r['I']:.4f} {r['mu']:.4f} "
+                     f"{np.tan(np.radians(r['theta'])):.4f} {r['mu_0']:.4f} {r['a_pred']:.3e} {r['a_pred_err']:.1e} {r['a_meas']:.3e} "
+                     f"{r['a_err']:.1e} {r['rho']:.4f}")
+    mu_s, b, e_mu, e_b = mu_of_i(rows)
+    lines.append(f"# mu(I) = mu_s + b I over the steady stages' bins from 0.2 h to 0.8 h: mu_s = {mu_s:.4f} +- {e_mu:.4f}, b = {b:.3f} +- {e_b:.3f}, "
+                 f"theta_s = atan(mu_s) = {np.degrees(np.arctan(mu_s)):.2f} deg")
+    return "\n".join(lines) + "\n", (mu_s, b)
+
+
+def figure(rows, fit, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2))
+    colours = plt.cm.viridis(np.linspace(0, 1, len(rows)))
+    for r, col in zip(rows, colours):
+        keep = r["phi_profile"] > 0.25 * r["phi"]
+        ax[0].plot(r["u_profile"][keep] / r["u_surf"], r["zeta"][keep] / r["h"], "o", ms=3, color=col,
+                   label=f"{r['theta']:.1f}")
+        ax[1].plot(r["core_I"], r["core_mu"], ".", color=col)
+        ax[2].errorbar(r["a_pred"], r["a_meas"], xerr=r["a_pred_err"], yerr=r["a_err"], fmt="o", color=col)
+    zeta = np.linspace(0, 1, 100)
+    ax[0].plot(1 - (1 - zeta) ** 1.5, zeta, "k-", label="Bagnold")
+    ax[0].set(xlabel="u / u_surf", ylabel="(z - base) / h", title="velocity profiles")
+    ax[0].legend(fontsize=7, title="theta (deg)", title_fontsize=7)
+    i = np.linspace(0, max(r["core_I"].max() for r in rows) * 1.1, 50)
+    ax[1].plot(i, fit[0] + fit[1] * i, "k-", label=f"mu_s = {fit[0]:.4f}")
+    ax[1].set(xlabel="I", ylabel="mu = |sigma_xz| / sigma_zz", title="local rheology (0.2 h to 0.8 h)")
+    ax[1].legend(fontsize=8)
+    lim = max(max(abs(r["a_pred"]) for r in rows), 1e-3) * 1.2
+    ax[2].plot([-lim, lim], [-lim, lim], "k-", lw=0.8)
+    ax[2].set(xlabel="g (sin theta - mu(z0) cos theta)  [g]", ylabel="d<u>/dt measured  [g]",
+              title="momentum balance", xlim=(-lim, lim), ylim=(-lim, lim))
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("files", nargs="+")
+    ap.add_argument("--out", default=".")
+    ap.add_argument("--stem", default="rheology")
+    a = ap.parse_args()
+    rows = stages_of(a.files)
+    report, fit = table(rows)
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, a.stem + ".txt"), "w") as f:
+        f.write(report)
+    figure(rows, fit, os.path.join(a.out, a.stem + ".png"))
+    sys.stdout.write(report)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# scripts/repose_rheology.py against sweep stages made with h5py from closed forms: a layer of
+# phi = 0.58 from z = 0 to 30 with a Bagnold profile u_0 + c (h^1.5 - (h - z)^1.5), the stress of
+# a uniform layer (sigma_zz = rho_p phi g cos theta (h - z)), mu(I) = 0.36 + 0.7 I, and windows
+# whose velocity changes by a t about the stage's with a = g (sin theta - mu cos theta), as the momentum balance says.
+# The fit must give back h, phi, u_0, u_surf, I, rho_p, the acceleration (measured from the
+# windows and predicted from the stress, to round-off), u_mean / u_surf = 3/5 (to the
+# midpoint rule's 2e-3), mu_s and b from the steady stages alone (a stage on its window limit
+# with mu far off the line is left out); a file that is not a sweep output is refused.
+#   test_rheology.sh SCRIPT_DIR
+set -euo pipefail
+scripts=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+/usr/bin/python3 - "$tmp" "$scripts" <<'PY'
+import sys, h5py, numpy as np
+tmp, scripts = sys.argv[1], sys.argv[2]
+sys.path.insert(0, scripts)
+import repose_rheology as rr
+
+h, phi_b, windows, rows_per_window = 30.0, 0.58, 12, 20
+z = np.arange(-2.5, 40.0, 1.0)
+inside = (z > 0) & (z < h)
+phi = np.where(inside, phi_b, 0.0)
+mu_s, b = 0.36, 0.7
+truth = []
+# (theta, outcome, u_0, c): three steady stages on the mu(I) line, one off it.
+for k, (theta, outcome, u0, c) in enumerate([(21.0, "steady", 0.0, 0.040), (22.0, "steady", 0.1, 0.050),
+                                             (23.0, "steady", -0.2, 0.062), (24.0, "window limit", 0.0, 0.02)]):
+    th = np.radians(theta)
+    I = 1.5 * c / np.sqrt(phi_b * np.cos(th))
+    mu = mu_s + b * I if outcome == "steady" else 0.3
+    a = np.sin(th) - mu * np.cos(th)
+    U = np.where(inside, u0 + c * (h ** 1.5 - np.clip(h - z, 0, None) ** 1.5), 0.0)
+    szz = np.where(inside, 6 / np.pi * phi_b * np.cos(th) * (h - z), 0.0)
+    t0 = 100.0 * k
+    mid = t0 + 2.0 * (np.arange(windows) + 0.5)
+    truth.append(dict(theta=theta, u0=u0, c=c, I=I, mu=mu, a=a))
+    with h5py.File(f"{tmp}/s.h5.stage_{k}.h5", "w") as f:
+        g = f.create_group(f"sweep/stage_{k}")
+        g.attrs["theta"], g.attrs["outcome"] = theta, outcome
+        g["thermo/time"] = t0 + 0.1 * np.arange(windows * rows_per_window)
+
+        def put(p, n, u):
+            p["z"], p["packing_fraction"], p["samples"] = z, phi, np.array([float(n)])
+            vel = np.zeros((len(z), 3)); vel[:, 0] = np.where(inside, u, 0.0); p["velocity"] = vel
+            s = np.zeros((len(z), 3, 3)); s[:, 2, 2] = szz; s[:, 0, 2] = s[:, 2, 0] = -mu * szz
+            p["stress"], p["stress_kinetic"] = s, np.zeros_like(s)
+            p["inertial_number"], p["mu"] = np.where(inside, I, 0.0), np.where(inside, mu, 0.0)
+        for w in range(windows):  # cumulative, as the sweep writes them: the mean of windows 0..w
+            put(g.create_group(f"windows/w_{w}/analysis/profiles"), 20 * (w + 1), U + a * (mid[:w + 1].mean() - mid.mean()))
+        put(g.create_group("analysis/profiles"), 20 * windows, U)
+
+rows = rr.stages_of([f"{tmp}/s.h5.stage_{k}.h5" for k in range(4)])
+assert len(rows) == 4
+for r, t in zip(rows, truth):
+    close = lambda x, y, tol=1e-9: abs(x - y) <= tol * max(1.0, abs(y))
+    assert close(r["h"], h) and close(r["phi"], phi_b), (r["h"], r["phi"])
+    assert close(r["u0"], t["u0"]) and close(r["u_surf"], t["u0"] + t["c"] * h ** 1.5), (r["u0"], r["u_surf"], t)
+    assert close(r["I_bagnold"], t["I"]) and close(r["I"], t["I"]) and close(r["mu"], t["mu"]), (r["I_bagnold"], t)
+    assert close(r["rho"], 1.0) and r["rms_fit"] < 1e-9, (r["rho"], r["rms_fit"])
+    assert close(r["a_pred"], t["a"]) and close(r["a_meas"], t["a"]) and r["a_err"] < 1e-9 and r["a_pred_err"] < 1e-9, (r["a_pred"], r["a_meas"], t["a"])
+    if t["u0"] == 0:
+        assert abs(r["u_mean"] / r["u_surf"] - 0.6) < 2e-3, r["u_mean"] / r["u_surf"]
+fit = rr.mu_of_i(rows)
+assert abs(fit[0] - mu_s) < 1e-9 and abs(fit[1] - b) < 1e-9, fit
+print("rheology: h, u_0, u_surf, I, rho_p, a (measured and predicted), mu_s, b recovered; u_mean/u_surf",
+      [round(r["u_mean"] / r["u_surf"], 5) for r in rows])
+PY
+/usr/bin/python3 "$scripts/repose_rheology.py" "$tmp"/s.h5.stage_*.h5 --out "$tmp/out" > "$tmp/log"
+test -s "$tmp/out/rheology.txt" && test -s "$tmp/out/rheology.png"
+grep -q 'mu_s = 0.3600' "$tmp/out/rheology.txt"
+/usr/bin/python3 - "$tmp/plain.h5" <<'PY'
+import sys, h5py
+with h5py.File(sys.argv[1], "w") as f:
+    f["thermo/time"] = [0.0, 1.0]
+PY
+if /usr/bin/python3 "$scripts/repose_rheology.py" "$tmp/plain.h5" --out "$tmp/out2" 2> "$tmp/err"; then
+  echo "a file without /sweep was accepted"; exit 1
+fi
+grep -q 'not a `repose sweep` output' "$tmp/err"
+test ! -e "$tmp/out2/rheology.txt"
+echo "test_rheology: passed"
