@@ -4,8 +4,8 @@ against time (the paper's Fig. 2 for one angle), coordination number z(t) with a
 contacts, the energy ledger, and from the in-situ analysis (when the run had it): the MSD
 (Fig. 3), C(t) and F(t) (Fig. 4), the contact force network (Fig. 5), P(f) overall and
 conditioned on z (Fig. 6), and the depth profiles with mu(I).
-For the output of `repose sweep`: the kinetic energy at every angle and tau_c with its fits
-(scripts/repose_sweep.py). Usage: repose plot OUTPUT.h5 [--out DIR]"""
+For the output of `repose sweep`: the kinetic energy at every angle, tau_c with its fits
+(scripts/repose_sweep.py) and the stages' rheology (scripts/repose_rheology.py). Usage: repose plot OUTPUT.h5 [--out DIR]"""
 import argparse
 import os
 import sys

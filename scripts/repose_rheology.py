@@ -32,7 +32,8 @@ sweep under way writes, out/NAME.h5.stage_K.h5), with its profiles averaged over
 Reduced units throughout: d = m = g = 1, as the configuration's defaults (docs/config.md).
 
 Usage: repose_rheology.py SWEEP.h5 [STAGE.h5 ...] [--out DIR] [--stem NAME]
-Writes DIR/NAME.txt (the table and the fit) and DIR/NAME.png."""
+Writes DIR/NAME.txt (the table and the fit) and DIR/NAME.png. `repose plot SWEEP.h5` draws the
+same figure and table (NAME_rheology.*)."""
 import argparse
 import os
 import sys
@@ -131,16 +132,19 @@ def stage_rheology(stage):
     return r
 
 
+def sweep_rows(sw):
+    """{stage number: rheology} of an open /sweep group's stages that have depth profiles."""
+    return {int(k.split("_")[1]): stage_rheology(sw[k]) for k in sw
+            if k.startswith("stage_") and "analysis/profiles/velocity" in sw[k]}
+
+
 def stages_of(paths):
     found = {}
     for path in paths:
         with h5py.File(path, "r") as f:
             if "sweep" not in f:
                 sys.exit(f"repose_rheology: {path} is not a `repose sweep` output (no /sweep)")
-            for k in f["sweep"]:
-                if not k.startswith("stage_") or "analysis/profiles/velocity" not in f["sweep"][k]:
-                    continue
-                found[int(k.split("_")[1])] = stage_rheology(f["sweep"][k])
+            found.update(sweep_rows(f["sweep"]))
     if not found:
         sys.exit("repose_rheology: no stage with depth profiles in " + " ".join(paths))
     return [found[k] for k in sorted(found)]
@@ -174,10 +178,9 @@ def table(rows):
     return "\n".join(lines) + "\n", (mu_s, b)
 
 
-def figure(rows, fit, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def figure(rows, fit, plt):
+    """Velocity profiles, mu(I) and the momentum balance of the flowing stages (stopped piles left out)."""
+    rows = [r for r in rows if r["outcome"] not in ("stopped", "started")] or rows
     fig, ax = plt.subplots(1, 3, figsize=(14, 4.2))
     colours = plt.cm.viridis(np.linspace(0, 1, len(rows)))
     for r, col in zip(rows, colours):
@@ -199,7 +202,7 @@ def figure(rows, fit, path):
     ax[2].set(xlabel="g (sin theta - mu(z0) cos theta)  [g]", ylabel="d<u>/dt measured  [g]",
               title="momentum balance", xlim=(-lim, lim), ylim=(-lim, lim))
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    return fig
 
 
 def main():
@@ -213,7 +216,10 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, a.stem + ".txt"), "w") as f:
         f.write(report)
-    figure(rows, fit, os.path.join(a.out, a.stem + ".png"))
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    figure(rows, fit, plt).savefig(os.path.join(a.out, a.stem + ".png"), dpi=120)
     sys.stdout.write(report)
 
 

@@ -255,3 +255,20 @@ def sweep_figures(f, out, stem, save, plt):
         t.write("\n".join(lines) + "\n")
     print(f"wrote {path}")
     print("\n".join(lines))
+    rheology_figures(sw, out, stem, save, plt)
+
+
+def rheology_figures(sw, out, stem, save, plt):
+    """scripts/repose_rheology.py's table and figure for the stages with depth profiles."""
+    import os
+    from repose_rheology import figure, sweep_rows, table
+    found = sweep_rows(sw)
+    if not found:
+        return
+    rows = [found[k] for k in sorted(found)]
+    report, fit = table(rows)
+    save(figure(rows, fit, plt), out, f"{stem}_rheology")
+    path = os.path.join(out, f"{stem}_rheology.txt")
+    with open(path, "w") as t:
+        t.write(report)
+    print(f"wrote {path}")

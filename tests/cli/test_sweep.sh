@@ -4,7 +4,7 @@
 # again; checks the log's gravity line (the first stage's), the bracket arithmetic, that every
 # stopped stage ended below ke_stop and every bracket top still flowed, that theta_m >= theta_r
 # (a pile restarts only above where it stopped), and that `repose plot` makes the sweep's
-# figures and the tau_c fits.
+# figures, the tau_c fits and the stages' rheology table.
 #   test_sweep.sh REPOSE_BINARY
 set -euo pipefail
 repose=$1
@@ -43,10 +43,11 @@ assert at[round(float(lo), 6)] == "stopped" and at[round(float(hi), 6)] != "stop
 print("sweep ok:", len(stages), "stages; theta_r in", (lo, hi), "theta_m in", (mlo, mhi))
 PY
 "$repose" plot "$tmp/sweep.h5" --out "$tmp/plots" > "$tmp/plot.log" 2>&1 || { cat "$tmp/plot.log"; exit 1; }
-for fig in sweep_kinetic_energy sweep_msd sweep_coordination sweep_vacf sweep_force_correlation sweep_force_distribution tau_c; do
+for fig in sweep_kinetic_energy sweep_msd sweep_coordination sweep_vacf sweep_force_correlation sweep_force_distribution tau_c rheology; do
   [[ -s $tmp/plots/sweep_$fig.png && -s $tmp/plots/sweep_$fig.pdf ]] || { echo "missing figure $fig"; exit 1; }
 done
 grep -q "power law: gamma" "$tmp/plots/sweep_tau_c.txt" || { echo "no tau_c fit"; cat "$tmp/plots/sweep_tau_c.txt"; exit 1; }
+grep -q "^# mu(I) = mu_s" "$tmp/plots/sweep_rheology.txt" || { echo "no rheology table"; cat "$tmp/plots/sweep_rheology.txt"; exit 1; }
 
 # Killed three times (SIGKILL, SIGTERM, SIGKILL), each at a random moment after the running process
 # has finished a window (every window is checkpointed), and resumed each time: the sweep ends with
