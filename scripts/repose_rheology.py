@@ -27,6 +27,12 @@ sweep under way writes, out/NAME.h5.stage_K.h5), with its profiles averaged over
   difference of the cumulative ones, mass and momentum per bin exactly), with its standard error;
   a_pred's error is cos theta times the standard error of mu(z_0) over the windows (2 tau each,
   taken as independent).
+- Relaxation: u_ss + A exp(-t / tau) fitted to the windows' mean velocities above z_0 (stages of
+  8 windows or more), against what the mu(I) line predicts for a Bagnold layer of the stage's h
+  and phi (the momentum balance above with mu = mu_s + b I and I = 2.5 u_mean / (h^1.5
+  sqrt(phi g cos theta)) d): u_ss = 0.4 I_ss sqrt(phi g cos theta) h^1.5 / d with
+  I_ss = (tan theta - mu_s) / b, and tau = h^1.5 sqrt(phi cos theta) / (2.5 b cos theta), which
+  hardly depends on theta: a stage needs several tau to become steady.
   rho_p is returned in units of the density of a sphere of mass m and diameter d, 6 m / (pi d^3):
   1 for the paper's spheres.
 Reduced units throughout: d = m = g = 1, as the configuration's defaults (docs/config.md).
@@ -129,7 +135,36 @@ def stage_rheology(stage):
         means, mus = window_means(stage, b0)
         r["a_meas"], r["a_err"] = slope(mid, means)
         r["a_pred_err"] = np.cos(th) * np.std(mus, ddof=1) / np.sqrt(len(mus))
+        r["u_first"], r["u_end"] = means[0], means[-1]
+        r["relax"] = relaxation_fit(mid - mid[0], means, span)
     return r
+
+
+def relaxation_fit(t, u, span):
+    """(u_ss, tau) of u_ss + A exp(-t / tau) through the windows' mean velocities, with their
+    standard errors; nans with fewer than 8 windows or where the fit fails."""
+    if len(t) < 8:
+        return np.full(4, np.nan)
+    from scipy.optimize import curve_fit
+    model = lambda t, u_ss, a, tau: u_ss + a * np.exp(-t / tau)
+    try:
+        p, cov = curve_fit(model, t, u, p0=(u[-1], u[0] - u[-1], 0.5 * span),
+                           bounds=([-np.inf, -np.inf, 0.05 * span], [np.inf, np.inf, 100 * span]), maxfev=20000)
+    except (RuntimeError, ValueError):
+        return np.full(4, np.nan)
+    err = np.sqrt(np.diag(cov))
+    return np.array([p[0], err[0], p[2], err[2]])
+
+
+def predicted_relaxation(r, mu_s, b):
+    """The steady mean velocity and the relaxation time that mu = mu_s + b I gives a Bagnold layer
+    of the stage's h and phi: u_ss = 0.4 I_ss sqrt(phi g cos theta) h^1.5 / d with
+    I_ss = (tan theta - mu_s) / b (none if tan theta <= mu_s), and
+    tau = h^1.5 sqrt(phi cos theta) / (2.5 b cos theta) sqrt(d / g)."""
+    th = np.radians(r["theta"])
+    shape = np.sqrt(r["phi"] * np.cos(th)) * r["h"] ** 1.5
+    i_ss = (np.tan(th) - mu_s) / b
+    return (0.4 * i_ss * shape if i_ss > 0 else np.nan), shape / (2.5 * b * np.cos(th))
 
 
 def sweep_rows(sw):
@@ -175,6 +210,14 @@ def table(rows):
     mu_s, b, e_mu, e_b = mu_of_i(rows)
     lines.append(f"# mu(I) = mu_s + b I over the steady stages' bins from 0.2 h to 0.8 h: mu_s = {mu_s:.4f} +- {e_mu:.4f}, b = {b:.3f} +- {e_b:.3f}, "
                  f"theta_s = atan(mu_s) = {np.degrees(np.arctan(mu_s)):.2f} deg")
+    lines.append("# relaxation of the mean velocity above z0: stage theta u_first u_end u_ss_fit u_ss_err tau_fit tau_err "
+                 "u_ss_pred tau_pred")
+    for k, r in enumerate(rows):
+        if "relax" in r and np.isfinite(r["relax"][0]):
+            u_ss, tau = predicted_relaxation(r, mu_s, b)
+            f = r["relax"]
+            lines.append(f"# {k} {r['theta']:.3f} {r['u_first']:.3f} {r['u_end']:.3f} {f[0]:.3f} {f[1]:.3f} {f[2]:.1f} {f[3]:.1f} "
+                         f"{u_ss:.3f} {tau:.1f}")
     return "\n".join(lines) + "\n", (mu_s, b)
 
 

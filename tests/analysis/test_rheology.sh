@@ -2,11 +2,15 @@
 # scripts/repose_rheology.py against sweep stages made with h5py from closed forms: a layer of
 # phi = 0.58 from z = 0 to 30 with a Bagnold profile u_0 + c (h^1.5 - (h - z)^1.5), the stress of
 # a uniform layer (sigma_zz = rho_p phi g cos theta (h - z)), mu(I) = 0.36 + 0.7 I, and windows
-# whose velocity changes by a t about the stage's with a = g (sin theta - mu cos theta), as the momentum balance says.
+# whose velocity changes by a t about the stage's with a = g (sin theta - mu cos theta), as the momentum balance
+# says, or relaxes as A exp(-t / tau).
 # The fit must give back h, phi, u_0, u_surf, I, rho_p, the acceleration (measured from the
 # windows and predicted from the stress, to round-off), u_mean / u_surf = 3/5 (to the
 # midpoint rule's 2e-3), mu_s and b from the steady stages alone (a stage on its window limit
-# with mu far off the line is left out); a file that is not a sweep output is refused.
+# with mu far off the line is left out), tau and u_ss of the exponential; the line's predicted
+# steady velocity must be a steady layer's mean velocity, and its relaxation time must be the
+# distance from steady over the deceleration of a layer off it (both to 2e-3); a file that is
+# not a sweep output is refused.
 #   test_rheology.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
@@ -24,9 +28,16 @@ inside = (z > 0) & (z < h)
 phi = np.where(inside, phi_b, 0.0)
 mu_s, b = 0.36, 0.7
 truth = []
-# (theta, outcome, u_0, c): three steady stages on the mu(I) line, one off it.
-for k, (theta, outcome, u0, c) in enumerate([(21.0, "steady", 0.0, 0.040), (22.0, "steady", 0.1, 0.050),
-                                             (23.0, "steady", -0.2, 0.062), (24.0, "window limit", 0.0, 0.02)]):
+def on_line(theta):  # the c of a layer whose I is on the mu(I) line at mu = tan theta: steady
+    th = np.radians(theta)
+    return (np.tan(th) - mu_s) / b * np.sqrt(phi_b * np.cos(th)) / 1.5
+tau_true, amp = 7.0, 0.8
+# (theta, outcome, u_0, c, how the windows' velocity changes): four stages on the mu(I) line (one
+# steady, one relaxing exponentially), one off it.
+stages = [(21.0, "steady", 0.0, 0.040, "balance"), (22.0, "steady", 0.1, 0.050, "balance"),
+          (23.0, "steady", -0.2, 0.062, "balance"), (24.0, "window limit", 0.0, 0.02, "balance"),
+          (22.5, "steady", 0.0, on_line(22.5), "balance"), (21.5, "steady", 0.0, 0.045, "exponential")]
+for k, (theta, outcome, u0, c, change) in enumerate(stages):
     th = np.radians(theta)
     I = 1.5 * c / np.sqrt(phi_b * np.cos(th))
     mu = mu_s + b * I if outcome == "steady" else 0.3
@@ -35,7 +46,9 @@ for k, (theta, outcome, u0, c) in enumerate([(21.0, "steady", 0.0, 0.040), (22.0
     szz = np.where(inside, 6 / np.pi * phi_b * np.cos(th) * (h - z), 0.0)
     t0 = 100.0 * k
     mid = t0 + 2.0 * (np.arange(windows) + 0.5)
-    truth.append(dict(theta=theta, u0=u0, c=c, I=I, mu=mu, a=a))
+    shift = a * (mid - mid.mean()) if change == "balance" else amp * np.exp(-(mid - mid[0]) / tau_true)
+    shift -= shift.mean()  # the stage's profile is U
+    truth.append(dict(theta=theta, u0=u0, c=c, I=I, mu=mu, a=a, change=change))
     with h5py.File(f"{tmp}/s.h5.stage_{k}.h5", "w") as f:
         g = f.create_group(f"sweep/stage_{k}")
         g.attrs["theta"], g.attrs["outcome"] = theta, outcome
@@ -48,22 +61,33 @@ for k, (theta, outcome, u0, c) in enumerate([(21.0, "steady", 0.0, 0.040), (22.0
             p["stress"], p["stress_kinetic"] = s, np.zeros_like(s)
             p["inertial_number"], p["mu"] = np.where(inside, I, 0.0), np.where(inside, mu, 0.0)
         for w in range(windows):  # cumulative, as the sweep writes them: the mean of windows 0..w
-            put(g.create_group(f"windows/w_{w}/analysis/profiles"), 20 * (w + 1), U + a * (mid[:w + 1].mean() - mid.mean()))
+            put(g.create_group(f"windows/w_{w}/analysis/profiles"), 20 * (w + 1), U + shift[:w + 1].mean())
         put(g.create_group("analysis/profiles"), 20 * windows, U)
 
-rows = rr.stages_of([f"{tmp}/s.h5.stage_{k}.h5" for k in range(4)])
-assert len(rows) == 4
+rows = rr.stages_of([f"{tmp}/s.h5.stage_{k}.h5" for k in range(len(stages))])
+assert len(rows) == len(stages)
 for r, t in zip(rows, truth):
     close = lambda x, y, tol=1e-9: abs(x - y) <= tol * max(1.0, abs(y))
     assert close(r["h"], h) and close(r["phi"], phi_b), (r["h"], r["phi"])
     assert close(r["u0"], t["u0"]) and close(r["u_surf"], t["u0"] + t["c"] * h ** 1.5), (r["u0"], r["u_surf"], t)
     assert close(r["I_bagnold"], t["I"]) and close(r["I"], t["I"]) and close(r["mu"], t["mu"]), (r["I_bagnold"], t)
     assert close(r["rho"], 1.0) and r["rms_fit"] < 1e-9, (r["rho"], r["rms_fit"])
-    assert close(r["a_pred"], t["a"]) and close(r["a_meas"], t["a"]) and r["a_err"] < 1e-9 and r["a_pred_err"] < 1e-9, (r["a_pred"], r["a_meas"], t["a"])
+    assert close(r["a_pred"], t["a"]) and r["a_pred_err"] < 1e-9, (r["a_pred"], t["a"])
+    if t["change"] == "balance":
+        assert close(r["a_meas"], t["a"]) and r["a_err"] < 1e-9, (r["a_meas"], t["a"])
+    else:  # u_ss + A exp(-t / tau) through the windows
+        assert abs(r["relax"][2] - tau_true) < 1e-5 * tau_true, r["relax"]
+        assert close(r["relax"][0], r["u_end"] - amp * np.exp(-(windows - 1) * 2.0 / tau_true), 1e-6), r["relax"]
     if t["u0"] == 0:
         assert abs(r["u_mean"] / r["u_surf"] - 0.6) < 2e-3, r["u_mean"] / r["u_surf"]
 fit = rr.mu_of_i(rows)
 assert abs(fit[0] - mu_s) < 1e-9 and abs(fit[1] - b) < 1e-9, fit
+# What the line predicts: the steady layer's own mean velocity, and for a layer off steady the
+# relaxation time that its deceleration and distance from steady imply.
+u_ss, tau = rr.predicted_relaxation(rows[4], mu_s, b)
+assert abs(u_ss / rows[4]["u_mean"] - 1) < 2e-3, (u_ss, rows[4]["u_mean"])
+u_ss, tau = rr.predicted_relaxation(rows[0], mu_s, b)
+assert abs((rows[0]["u_mean"] - u_ss) / -truth[0]["a"] / tau - 1) < 2e-3, (u_ss, tau, rows[0]["u_mean"], truth[0]["a"])
 print("rheology: h, u_0, u_surf, I, rho_p, a (measured and predicted), mu_s, b recovered; u_mean/u_surf",
       [round(r["u_mean"] / r["u_surf"], 5) for r in rows])
 PY
