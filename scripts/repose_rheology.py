@@ -26,15 +26,14 @@ sweep under way writes, out/NAME.h5.stage_K.h5), with its profiles averaged over
   of the mean velocity above z_0 over the stage's windows (each window's profile from the
   difference of the cumulative ones, mass and momentum per bin exactly), with its standard error;
   a_pred's error is cos theta times the standard error of mu(z_0) over the windows (2 tau each,
-  taken as independent).
+  taken as independent). rho_p, from sigma_zz(z_0), is returned in units of the density of a
+  sphere of mass m and diameter d, 6 m / (pi d^3): 1 for the paper's spheres.
 - Relaxation: u_ss + A exp(-t / tau) fitted to the windows' mean velocities above z_0 (stages of
   8 windows or more), against what the mu(I) line predicts for a Bagnold layer of the stage's h
   and phi (the momentum balance above with mu = mu_s + b I and I = 2.5 u_mean / (h^1.5
   sqrt(phi g cos theta)) d): u_ss = 0.4 I_ss sqrt(phi g cos theta) h^1.5 / d with
   I_ss = (tan theta - mu_s) / b, and tau = h^1.5 sqrt(phi cos theta) / (2.5 b cos theta), which
   hardly depends on theta: a stage needs several tau to become steady.
-  rho_p is returned in units of the density of a sphere of mass m and diameter d, 6 m / (pi d^3):
-  1 for the paper's spheres.
 Reduced units throughout: d = m = g = 1, as the configuration's defaults (docs/config.md).
 
 Usage: repose_rheology.py SWEEP.h5 [STAGE.h5 ...] [--out DIR] [--stem NAME]
