@@ -76,6 +76,11 @@ void ConfigTable::get(const char* key, std::string& out) {
     out = *n->value<std::string>();
   }
 }
+void ConfigTable::path(const char* key, std::string& out) {
+  if (!has(key)) return;
+  get(key, out);
+  if (out.empty()) impl_->fail(impl_->node(key), key, "is empty; give a file name");
+}
 void ConfigTable::choice(const char* key, std::string& out, const std::vector<std::string>& allowed) {
   get(key, out);
   for (const auto& a : allowed) if (a == out) return;

@@ -26,6 +26,8 @@ class ConfigTable {
   void get(const char* key, std::uint64_t& out, double lo, double hi);
   void get(const char* key, bool& out);
   void get(const char* key, std::string& out);
+  // A file name: a string that is not empty.
+  void path(const char* key, std::string& out);
   void choice(const char* key, std::string& out, const std::vector<std::string>& allowed);
   bool has(const char* key) const;
   void require(const char* key) const;

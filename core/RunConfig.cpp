@@ -279,10 +279,10 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   ts.get("initial_speed", c.chute.initial_speed, 0, 1e3);
   ts.get("fill_spacing", c.chute.fill_spacing, 1.0, 100);
   ts.get("seed", c.chute.seed, 0, 9.2e18);
-  ts.get("data_file", c.data_file);
+  ts.path("data_file", c.data_file);
   ts.get("floor", c.chute.floor);
   ts.get("floor_z", c.floor_z);
-  ts.get("state_file", c.state_file);
+  ts.path("state_file", c.state_file);
   ts.get("state_group", c.state_group);
   ts.get("replicate_x", c.replicate[0], 1, 1e4);
   ts.get("replicate_y", c.replicate[1], 1, 1e4);
@@ -357,9 +357,10 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   tr.reject_unknown();
 
   ConfigTable to = doc.table("output");
-  to.get("file", c.output);
+  to.path("file", c.output);
   c.checkpoint = c.output + ".checkpoint";
-  to.get("checkpoint", c.checkpoint);
+  to.path("checkpoint", c.checkpoint);
+  if (c.checkpoint == c.output) to.fail("checkpoint", "is output.file ('" + c.output + "'); the checkpoint needs a file of its own");
   to.get("snapshot_every", c.snapshot_every, 0, 9e18);
   if (c.snapshot_every % c.thermo_every != 0)
     to.fail("snapshot_every", "must be a multiple of run.thermo_every (" + std::to_string(c.thermo_every) + ")");

@@ -67,6 +67,18 @@ TEST(Config, ErrorsNameFileLineAndKey) {
             std::string::npos);
 }
 
+// An empty file name would be found only when the run ends and cannot write its output.
+TEST(Config, FileNamesAreNotEmpty) {
+  EXPECT_NE(error_of("[output]\ncheckpoint = \"\"\n").find("bad.toml:2: key 'output.checkpoint' is empty; give a file name"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"output.file=\"\""}).find("key 'output.file' is empty"), std::string::npos);
+  EXPECT_NE(error_of("[scene]\nkind = \"state\"\nstate_file = \"\"\n").find("bad.toml:3: key 'scene.state_file' is empty"),
+            std::string::npos);
+  EXPECT_NE(error_of("[output]\nfile = \"a.h5\"\ncheckpoint = \"a.h5\"\n")
+                .find("bad.toml:3: key 'output.checkpoint' is output.file ('a.h5'); the checkpoint needs a file of its own"),
+            std::string::npos);
+}
+
 TEST(Config, LoadedAndReplicatedScenes) {
   EXPECT_NE(error_of("[scene]\nkind = \"state\"\n").find("key 'scene.state_file' is required"), std::string::npos);
   EXPECT_NE(error_of("[scene]\nstate_file = \"a.h5\"\n").find("bad.toml:2: key 'scene.state_file' is only for kind = 'state'"),
