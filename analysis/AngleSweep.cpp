@@ -17,6 +17,7 @@
 #include "core/Checkpoint.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Hdf5Reader.hpp"
+#include "core/OutputPaths.hpp"
 #include "core/Pipeline.hpp"
 #include "core/Simulation.hpp"
 #include "core/NumberText.hpp"
@@ -464,6 +465,8 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log_to, bool resume) {
   const SweepSpec& s = c.sweep;
   std::ostream null_log(nullptr);
   std::ostream& log = root() ? log_to : null_log;
+  if (root()) prepare_output_paths(c, true);
+  if (mpi_world().size > 1) MPI_Barrier(MPI_COMM_WORLD);  // the directories exist before any rank writes
   log << format(build_info()) << "\n" << describe(first_stage(c)) << "\n" << describe_sweep(c);
   const Scene scene = make_scene(c, log);
   EngineSetup setup = process_setup(c);

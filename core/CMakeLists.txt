@@ -12,6 +12,7 @@ add_library(repose_core
   Hdf5Reader.cpp
   LammpsData.cpp
   MakeEngine.cpp
+  OutputPaths.cpp
   OverlapRemoval.cpp
   ParticleFrames.cpp
   Pipeline.cpp

@@ -15,6 +15,7 @@
 #include "core/BuildInfo.hpp"
 #include "core/AtomicFile.hpp"
 #include "core/Checkpoint.hpp"
+#include "core/OutputPaths.hpp"
 #include "core/Pipeline.hpp"
 #include "core/ParticleFrames.hpp"
 #include "core/Engine.hpp"
@@ -224,6 +225,7 @@ Pipeline begin_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream
 void check_run(const RunConfig& c, std::ostream& log_to) {
   std::ostream null_log(nullptr);
   std::ostream& log = mpi_world().rank == 0 ? log_to : null_log;
+  if (mpi_world().rank == 0) prepare_output_paths(c, false);
   Checkpoint ck;
   begin_run(c, false, ck, log);
   log << "check: " << c.source << ": the configuration is valid; no step taken, nothing written\n";
@@ -243,6 +245,8 @@ RunSummary run_simulation(const RunConfig& c, std::ostream& log_to, bool resume)
   const bool root = mpi_world().rank == 0, parallel = mpi_world().size > 1;
   std::ostream null_log(nullptr);
   std::ostream& log = root ? log_to : null_log;
+  if (root) prepare_output_paths(c, true);
+  if (parallel) MPI_Barrier(MPI_COMM_WORLD);  // the directories exist before any rank opens the file
   Checkpoint ck;
   Pipeline pipe = begin_run(c, resume, ck, log);
   Engine& engine = *pipe.engine;

@@ -2,7 +2,8 @@
 # End to end through the `repose` program: a tiny chute run writes a complete HDF5 file whose
 # /thermo rows and final particle count are what the configuration asked for; `repose plot` makes
 # the figures; the same run with run.energy_ledger = false gives the same positions and says the
-# ledger was off; a bad key exits 2 naming file, line and key, and leaves no output behind; the
+# ledger was off; a bad key exits 2 naming file, line and key, and leaves no output behind, as does
+# an output or checkpoint path that cannot be written (found before the run starts); the
 # version line and the output name the commit the binary was built from, as git sees the source;
 # `repose info` lists the values each choice key accepts, as the reader checks them.
 #   test_cli.sh REPOSE_BINARY SOURCE_DIR
@@ -83,6 +84,29 @@ set -e
 [[ $rc -eq 2 ]] || { echo "bad config: exit $rc, expected 2"; cat "$tmp/bad.log"; exit 1; }
 grep -q "bad.toml:2: key 'contact.mu' must be a number" "$tmp/bad.log" || { cat "$tmp/bad.log"; exit 1; }
 [[ ! -e $tmp/repose.h5 ]] || { echo "a failed run left output"; exit 1; }
+# An output or checkpoint that cannot be written is found before the run starts, not when it is
+# first written (a checkpoint: at the end of the run): exit 2, naming the key and the reason,
+# nothing left behind. A missing directory is created.
+touch "$tmp/plain_file"
+for key in output.file output.checkpoint; do
+  set +e
+  OMP_PROC_BIND=false "$repose" run "$tmp/tiny.toml" --set run.steps=6000 --set $key=\"$tmp/plain_file/x.h5\" > "$tmp/path.log" 2>&1
+  rc=$?
+  set -e
+  [[ $rc -eq 2 ]] || { echo "$key in a file: exit $rc, expected 2"; cat "$tmp/path.log"; exit 1; }
+  grep -q "key '$key' is '$tmp/plain_file/x.h5': cannot create the directory '$tmp/plain_file' (Not a directory)" "$tmp/path.log" \
+    || { echo "$key: unclear error"; cat "$tmp/path.log"; exit 1; }
+  ! grep -q "^step" "$tmp/path.log" || { echo "$key: the run started"; cat "$tmp/path.log"; exit 1; }
+done
+[[ -z $(ls "$tmp" | grep -E 'tmp\.|partial') ]] || { echo "a refused run left files"; ls "$tmp"; exit 1; }
+set +e
+"$repose" run "$tmp/tiny.toml" --check --set output.checkpoint=\"$tmp/plain_file/d/c\" > "$tmp/path.log" 2>&1
+set -e
+grep -q "key 'output.checkpoint' is '$tmp/plain_file/d/c': '$tmp/plain_file' is not a directory" "$tmp/path.log" \
+  || { echo "--check: unclear error"; cat "$tmp/path.log"; exit 1; }
+OMP_PROC_BIND=false "$repose" run "$tmp/tiny.toml" --set run.steps=200 --set output.file=\"$tmp/new/dir/t.h5\" > "$tmp/path.log" 2>&1 \
+  || { echo "a missing output directory was not created"; cat "$tmp/path.log"; exit 1; }
+[[ -s $tmp/new/dir/t.h5 && -s $tmp/new/dir/t.h5.checkpoint ]] || { echo "no output in the created directory"; exit 1; }
 # `repose info` lists each choice key's values as the reader checks them: every value it lists for
 # engine.kind passes --check, and the list is the one a wrong value's error gives.
 "$repose" info > "$tmp/info.log"
