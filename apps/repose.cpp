@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "core/BuildInfo.hpp"
+#include "core/LammpsExport.hpp"
 #include "core/NumericalError.hpp"
 #include "core/RunConfig.hpp"
 #include "core/Simulation.hpp"
@@ -79,6 +80,21 @@ int sweep_command(const std::string& config, const std::vector<std::string>& ove
   });
 }
 
+int export_command(const std::string& file, const std::string& group, const std::string& data, const std::string& dump) {
+  return guarded([&] {
+    if (data.empty() == dump.empty()) throw repose::ConfigError("export: give one of --lammps-data and --lammps-dump");
+    const repose::ExportSummary s = data.empty() ? repose::export_lammps_dump(file, dump) : repose::export_lammps_data(file, group, data);
+    std::cout << "wrote " << (data.empty() ? dump : data) << ": " << s.atoms << " atoms (" << s.frozen << " frozen, type 2), ";
+    if (data.empty()) {
+      std::cout << s.frames << " frames (columns id type radius x y z ix iy iz vx vy vz)\n";
+      return;
+    }
+    std::cout << "velocities and spins";
+    if (s.has_floor) std::cout << "; backstop floor at z = " << s.floor_z << " (LAMMPS: fix wall/gran zplane, as tests/lammps/chute.in)";
+    std::cout << "\n" << s.springs << " tangential springs not written: a data file has no contact history, so LAMMPS starts them at zero\n";
+  });
+}
+
 int plot_command(const std::string& output, const std::string& dir) {
   const std::string cmd = std::string("\"") + REPOSE_PYTHON + "\" \"" + REPOSE_PLOT_SCRIPT + "\" \"" + output + "\" --out \"" + dir + "\"";
   return std::system(cmd.c_str()) == 0 ? 0 : 1;
@@ -123,6 +139,13 @@ int main(int argc, char** argv) {
   plot->add_option("output", output, "HDF5 file written by `repose run`")->required()->check(CLI::ExistingFile);
   plot->add_option("--out", outdir, "folder for the figures");
 
+  auto* exporter = app.add_subcommand("export", "write a checkpoint as a LAMMPS data file, or a run's particle frames as a LAMMPS dump (for LAMMPS, LIGGGHTS, OVITO, VMD)");
+  std::string file, group = "/engine", data_out, dump_out;
+  exporter->add_option("file", file, "a checkpoint (with --lammps-data) or a run's output (with --lammps-dump)")->required()->check(CLI::ExistingFile);
+  exporter->add_option("--lammps-data", data_out, "data file (atom_style sphere) of the checkpoint's state");
+  exporter->add_option("--lammps-dump", dump_out, "text dump of every frame of the output (output.snapshot_every)");
+  exporter->add_option("--group", group, "the checkpoint's engine state: /engine (default), or a sweep's /sweep_progress/flowing");
+
   CLI11_PARSE(app, argc, argv);
   // Thread binding as Kokkos recommends, unless the user chose otherwise.
   setenv("OMP_PROC_BIND", "spread", 0);
@@ -144,6 +167,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (app.got_subcommand(plot)) return plot_command(output, outdir);
+  if (app.got_subcommand(exporter)) {
+    Kokkos::ScopeGuard kokkos(argc, argv);
+    return export_command(file, group, data_out, dump_out);
+  }
   if (app.got_subcommand(run) || app.got_subcommand(sweep)) {
     MpiSession mpi(argc, argv);
     repose::install_stop_handlers();

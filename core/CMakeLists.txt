@@ -11,6 +11,7 @@ add_library(repose_core
   ImpactScene.cpp
   Hdf5Reader.cpp
   LammpsData.cpp
+  LammpsExport.cpp
   MakeEngine.cpp
   OutputPaths.cpp
   OverlapRemoval.cpp

@@ -1,5 +1,6 @@
 #include "core/Checkpoint.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -156,6 +157,25 @@ Checkpoint read_checkpoint(const std::string& path) {
   c.has_ceiling = floor.size() == 4 && floor[2] != 0;  // (checkpoints before the gas scene had no lid)
   c.ceiling_z = floor.size() == 4 ? floor[3] : 0.0;
   return c;
+}
+
+Scene state_scene(const std::string& path, const std::string& at) {
+  const Checkpoint ck = read_checkpoint(path);
+  const Hdf5Reader in(path);
+  if (!in.has(at + "/x"))
+    throw MissingStateGroup(path + " holds no engine state '" + at + "' (a run's checkpoint has '/engine'; a sweep's also '/sweep_progress/flowing')");
+  EngineState st = at == "/engine" ? ck.state : read_engine_state(in, at);
+  Scene s = geometry_of(ck);
+  s.particles = st.particles;
+  for (int i = 0; i < s.particles.n; ++i)
+    if (s.particles.flag(i) == Frozen) {
+      s.base_top = s.n_base == 0 ? s.particles.x(i, 2) : std::max(s.base_top, s.particles.x(i, 2));
+      ++s.n_base;
+    }
+  s.history_pairs = std::move(st.history_pairs);
+  s.history_shear = std::move(st.history_shear);
+  s.wall_shear = std::move(st.wall_shear);
+  return s;
 }
 
 }  // namespace repose

@@ -5,6 +5,7 @@
 // rename), so a kill at any moment leaves the previous checkpoint intact; a content hash over
 // every dataset makes a corrupt or truncated file fail to load with a message, never load wrong.
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,15 @@ void write_checkpoint(const std::string& path, const Checkpoint& c, const std::f
 // Throws std::runtime_error naming the file and what is wrong with it. What the writer's `extra`
 // added is read with an Hdf5Reader of the same file.
 Checkpoint read_checkpoint(const std::string& path);
+
+// A checkpoint's engine state under group `at` is missing (what() names the file and the groups
+// that a run's and a sweep's checkpoints hold).
+struct MissingStateGroup : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The scene a checkpoint holds: its geometry, and the particles and tangential springs of the
+// engine state under `at` ("/engine"; a sweep's checkpoint also "/sweep_progress/flowing").
+Scene state_scene(const std::string& path, const std::string& at = "/engine");
 
 }  // namespace repose

@@ -99,11 +99,11 @@ Scene read_lammps_data(const std::string& path) {
   return scene;
 }
 
-void write_lammps_data(const std::string& path, const Scene& scene, double zlo, double zhi) {
+void write_lammps_data(const std::string& path, const Scene& scene, double zlo, double zhi, const std::string& title) {
   write_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp);
     const HostParticles& p = scene.particles;
-    out << "Repose configuration (atom_style sphere; type 1 flowing, 2 frozen)\n\n"
+    out << title << "\n\n"
         << p.n << " atoms\n2 atom types\n\n" << std::setprecision(17)
         << scene.box.lo[0] << " " << scene.box.hi[0] << " xlo xhi\n"
         << scene.box.lo[1] << " " << scene.box.hi[1] << " ylo yhi\n"

@@ -11,7 +11,8 @@ namespace repose {
 
 // Throws std::runtime_error naming the file and line on malformed input.
 Scene read_lammps_data(const std::string& path);
-// Written atomically (temporary file, then rename).
-void write_lammps_data(const std::string& path, const Scene& scene, double zlo, double zhi);
+// Written atomically (temporary file, then rename). `title` is the file's first line.
+void write_lammps_data(const std::string& path, const Scene& scene, double zlo, double zhi,
+                       const std::string& title = "Repose configuration (atom_style sphere; type 1 flowing, 2 frozen)");
 
 }  // namespace repose

@@ -40,6 +40,8 @@ ParticleFrames::ParticleFrames(Hdf5File& out, const Box& box, const HostParticle
   out.attribute(std::string(root) + "/box", "boundary", std::vector<std::string>{"periodic", "periodic", "none"});
   // z is not a boundary (a free top): its edge is the box's, 0 unless a scene sets one.
   out.write(std::string(root) + "/box/edges", std::vector<double>{box.length(0), box.length(1), box.length(2)}, {3});
+  // H5MD has no origin for the box; the lower corner, for `repose export --lammps-dump`.
+  out.write(std::string(root) + "/box/lo", std::vector<double>{box.lo[0], box.lo[1], box.lo[2]}, {3});
   std::vector<int> order;
   std::vector<hsize_t> rows;
   rows_.place(all, order, rows);

@@ -17,28 +17,13 @@ namespace {
 // kind = "state": the particles, springs and geometry of the engine state under group `at` of
 // another run's checkpoint (its forces are recomputed with this run's settings).
 Scene scene_from_state(const RunConfig& c) {
-  Checkpoint ck;
   try {
-    ck = read_checkpoint(c.state_file);
+    return state_scene(c.state_file, c.state_group);
+  } catch (const MissingStateGroup& e) {
+    throw ConfigError(c.source + ": key 'scene.state_group' is '" + c.state_group + "': " + e.what());
   } catch (const std::runtime_error& e) {
     throw ConfigError(c.source + ": key 'scene.state_file': " + e.what());
   }
-  const Hdf5Reader in(c.state_file);
-  if (!in.has(c.state_group + "/x"))
-    throw ConfigError(c.source + ": key 'scene.state_group' is '" + c.state_group + "', which " + c.state_file +
-                      " does not hold (a run's checkpoint has '/engine'; a sweep's also '/sweep_progress/flowing')");
-  EngineState st = c.state_group == "/engine" ? ck.state : read_engine_state(in, c.state_group);
-  Scene s = geometry_of(ck);
-  s.particles = st.particles;
-  for (int i = 0; i < s.particles.n; ++i)
-    if (s.particles.flag(i) == Frozen) {
-      s.base_top = s.n_base == 0 ? s.particles.x(i, 2) : std::max(s.base_top, s.particles.x(i, 2));
-      ++s.n_base;
-    }
-  s.history_pairs = std::move(st.history_pairs);
-  s.history_shear = std::move(st.history_shear);
-  s.wall_shear = std::move(st.wall_shear);
-  return s;
 }
 
 Scene loaded_scene(const RunConfig& c, std::ostream& log) {
