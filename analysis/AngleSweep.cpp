@@ -251,6 +251,8 @@ void save(const RunConfig& c, const Scene& scene, const Progress& p, AnalysisSta
 }
 
 Progress load(const RunConfig& c) {
+  if (!std::ifstream(c.checkpoint))
+    throw ConfigError(c.source + ": no sweep checkpoint " + c.checkpoint + " yet (key 'output.checkpoint'); start the sweep without --resume");
   const Checkpoint ck = read_checkpoint(c.checkpoint);
   if (ck.config != c.text)
     throw ConfigError(c.source + ": the configuration differs from the one that wrote " + c.checkpoint + " (a sweep resumes only unchanged)");
@@ -425,7 +427,6 @@ bool kinetic_energy_steady(const std::vector<double>& m, int span, double tolera
 
 void sweep_status(const RunConfig& c, std::ostream& log, bool preview) {
   if (!root()) return;
-  if (!std::ifstream(c.checkpoint)) throw ConfigError(c.source + ": no sweep checkpoint " + c.checkpoint + " yet (key 'output.checkpoint')");
   const Progress p = load(c);
   const SweepResult& r = p.result;
   log << std::fixed << std::setprecision(3) << c.checkpoint << ": " << p.stages.size() << " stages done\n";

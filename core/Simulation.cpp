@@ -161,6 +161,9 @@ void check_resumable(const RunConfig& c, const Checkpoint& ck) {
 Pipeline start_run(const RunConfig& c, bool resume, Checkpoint& ck, std::ostream& log) {
   EngineSetup setup = process_setup(c);
   if (resume) {
+    if (!std::ifstream(c.checkpoint))
+      throw ConfigError(c.source + ": --resume, but there is no checkpoint " + c.checkpoint +
+                        " (key 'output.checkpoint'); run without --resume to start");
     ck = read_checkpoint(c.checkpoint);
     check_resumable(c, ck);
     setup.box = ck.box;

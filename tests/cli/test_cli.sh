@@ -107,6 +107,14 @@ grep -q "key 'output.checkpoint' is '$tmp/plain_file/d/c': '$tmp/plain_file' is 
 OMP_PROC_BIND=false "$repose" run "$tmp/tiny.toml" --set run.steps=200 --set output.file=\"$tmp/new/dir/t.h5\" > "$tmp/path.log" 2>&1 \
   || { echo "a missing output directory was not created"; cat "$tmp/path.log"; exit 1; }
 [[ -s $tmp/new/dir/t.h5 && -s $tmp/new/dir/t.h5.checkpoint ]] || { echo "no output in the created directory"; exit 1; }
+# --resume with no checkpoint to resume from: exit 2, saying so and how to start.
+set +e
+"$repose" run "$tmp/tiny.toml" --resume --set output.file=\"$tmp/never.h5\" > "$tmp/resume.log" 2>&1; rc=$?
+"$repose" sweep "$tmp/tiny.toml" --resume --set output.file=\"$tmp/never.h5\" >> "$tmp/resume.log" 2>&1; rc2=$?
+set -e
+[[ $rc -eq 2 && $rc2 -eq 2 ]] || { echo "--resume without a checkpoint: exit $rc, $rc2"; cat "$tmp/resume.log"; exit 1; }
+grep -q "there is no checkpoint $tmp/never.h5.checkpoint (key 'output.checkpoint'); run without --resume" "$tmp/resume.log" \
+  && grep -q "no sweep checkpoint $tmp/never.h5.checkpoint yet" "$tmp/resume.log" || { cat "$tmp/resume.log"; exit 1; }
 # `repose info` lists each choice key's values as the reader checks them: every value it lists for
 # engine.kind passes --check, and the list is the one a wrong value's error gives.
 "$repose" info > "$tmp/info.log"
