@@ -51,8 +51,15 @@ def main():
     ap.add_argument("output")
     ap.add_argument("--out", default=".")
     a = ap.parse_args()
-    os.makedirs(a.out, exist_ok=True)
-    with h5py.File(a.output, "r") as f:
+    try:
+        os.makedirs(a.out, exist_ok=True)
+    except OSError as e:
+        sys.exit(f"repose plot: cannot make the figure folder --out {a.out}: {e.strerror}")
+    try:
+        f = h5py.File(a.output, "r")
+    except OSError:
+        sys.exit(f"repose plot: {a.output} is not an HDF5 file (give the output of `repose run` or `repose sweep`)")
+    with f:
         stem = os.path.splitext(os.path.basename(a.output))[0]
         if "sweep" in f and "theta" not in f["sweep"]:
             sys.exit(f"repose plot: {a.output} holds one stage of a sweep under way; `repose sweep CONFIG --preview` "
