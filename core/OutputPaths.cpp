@@ -16,8 +16,13 @@ namespace fs = std::filesystem;
 // The directory that would hold `path`: itself if it exists, else its nearest existing ancestor.
 fs::path nearest_existing(fs::path dir) {
   std::error_code ec;
-  while (!dir.empty() && !fs::exists(dir, ec) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
-  return dir.empty() ? fs::path(".") : dir;
+  while (!fs::exists(dir, ec)) {
+    const fs::path up = dir.parent_path();
+    if (up.empty()) return ".";  // a relative path: its first part would be made in the working directory
+    if (up == dir) return dir;
+    dir = up;
+  }
+  return dir;
 }
 
 void prepare(const RunConfig& c, const char* key, const std::string& path, bool create) {
