@@ -38,14 +38,19 @@ std::vector<hsize_t> Hdf5Reader::shape(const std::string& dataset) const {
 }
 
 template <class T>
-std::vector<T> Hdf5Reader::read(const std::string& dataset, hid_t type) const {
+std::vector<T> Hdf5Reader::read(const std::string& dataset, hid_t type, long frame) const {
   // A corrupt header may claim any shape: refuse one whose values the file's bytes cannot hold
   // (Repose writes uncompressed 8-byte values) before allocating for it.
   hsize_t file_bytes = 0;
   H5Fget_filesize(file_, &file_bytes);
   const hsize_t limit = file_bytes / sizeof(T);
+  std::vector<hsize_t> dims = shape(dataset);
+  if (frame >= 0 && (dims.empty() || hsize_t(frame) >= dims[0]))
+    throw std::runtime_error(path_ + ": dataset " + dataset + " has no frame " + std::to_string(frame));
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  if (frame >= 0) { start[0] = hsize_t(frame); count[0] = 1; }
   std::size_t n = 1;
-  for (hsize_t d : shape(dataset)) {
+  for (hsize_t d : count) {
     if (d != 0 && n > limit / d)
       throw std::runtime_error(path_ + ": dataset " + dataset + " claims more values than the file's " + std::to_string(file_bytes) +
                                " bytes can hold (corrupt file?)");
@@ -53,15 +58,27 @@ std::vector<T> Hdf5Reader::read(const std::string& dataset, hid_t type) const {
   }
   std::vector<T> out(n);
   const hid_t d = H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT);
+  hid_t fspace = H5S_ALL, mspace = H5S_ALL;
+  if (frame >= 0) {
+    fspace = H5Dget_space(d);
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    const hsize_t flat = n;
+    mspace = H5Screate_simple(1, &flat, nullptr);
+  }
   herr_t status;
-  H5E_BEGIN_TRY { status = n ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) : 0; } H5E_END_TRY;
+  H5E_BEGIN_TRY { status = n ? H5Dread(d, type, mspace, fspace, H5P_DEFAULT, out.data()) : 0; } H5E_END_TRY;
+  if (frame >= 0) { H5Sclose(mspace); H5Sclose(fspace); }
   H5Dclose(d);
   if (status < 0) throw std::runtime_error(path_ + ": cannot read dataset " + dataset + " (corrupt file?)");
   return out;
 }
 
-std::vector<double> Hdf5Reader::doubles(const std::string& dataset) const { return read<double>(dataset, H5T_NATIVE_DOUBLE); }
-std::vector<std::int64_t> Hdf5Reader::integers(const std::string& dataset) const { return read<std::int64_t>(dataset, H5T_NATIVE_INT64); }
+std::vector<double> Hdf5Reader::doubles(const std::string& dataset, long frame) const {
+  return read<double>(dataset, H5T_NATIVE_DOUBLE, frame);
+}
+std::vector<std::int64_t> Hdf5Reader::integers(const std::string& dataset, long frame) const {
+  return read<std::int64_t>(dataset, H5T_NATIVE_INT64, frame);
+}
 
 std::string Hdf5Reader::attribute(const std::string& object, const std::string& name) const {
   hid_t a;

@@ -53,8 +53,7 @@ ExportSummary export_lammps_dump(const std::string& output, const std::string& p
   if (!in.has(root + "/position/value")) throw std::runtime_error(output + ": no particle frames (/particles/all), not a run's output");
   const std::vector<hsize_t> shape = in.shape(root + "/position/value");
   const std::size_t frames = shape[0], n = shape[1];
-  const auto x = in.doubles(root + "/position/value"), v = in.doubles(root + "/velocity/value");
-  const auto image = in.integers(root + "/image/value");
+  if (n == 0) throw std::runtime_error(output + ": its particle frames hold no particles");
   const auto step = in.integers(root + "/position/step");
   const auto id = in.integers(root + "/id"), species = in.integers(root + "/species");
   const auto radius = in.doubles(root + "/radius"), edges = in.doubles(root + "/box/edges"), lo = box_lo(in);
@@ -62,18 +61,19 @@ ExportSummary export_lammps_dump(const std::string& output, const std::string& p
   write_atomically(path, [&](const std::string& tmp) {
     std::ofstream f(tmp);
     f.precision(17);
-    for (std::size_t k = 0; k < frames; ++k) {
-      const std::size_t base = k * n * 3;
-      double zlo = x[base + 2] - radius[0], zhi = x[base + 2] + radius[0];
+    for (std::size_t k = 0; k < frames; ++k) {  // one frame in memory at a time: trajectories can be large
+      const auto x = in.doubles(root + "/position/value", long(k)), v = in.doubles(root + "/velocity/value", long(k));
+      const auto image = in.integers(root + "/image/value", long(k));
+      double zlo = x[2] - radius[0], zhi = x[2] + radius[0];
       for (std::size_t i = 0; i < n; ++i) {
-        zlo = std::min(zlo, x[base + 3 * i + 2] - radius[i]);
-        zhi = std::max(zhi, x[base + 3 * i + 2] + radius[i]);
+        zlo = std::min(zlo, x[3 * i + 2] - radius[i]);
+        zhi = std::max(zhi, x[3 * i + 2] + radius[i]);
       }
       f << "ITEM: TIMESTEP\n" << step[k] << "\nITEM: NUMBER OF ATOMS\n" << n << "\nITEM: BOX BOUNDS pp pp mm\n"
         << lo[0] << " " << lo[0] + edges[0] << "\n" << lo[1] << " " << lo[1] + edges[1] << "\n" << zlo << " " << zhi
         << "\nITEM: ATOMS id type radius x y z ix iy iz vx vy vz\n";
       for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t r = base + 3 * i;
+        const std::size_t r = 3 * i;
         f << id[i] + 1 << " " << (species[i] == 0 ? 1 : 2) << " " << radius[i] << " " << x[r] << " " << x[r + 1] << " " << x[r + 2]
           << " " << image[r] << " " << image[r + 1] << " " << image[r + 2] << " " << v[r] << " " << v[r + 1] << " " << v[r + 2] << "\n";
       }
