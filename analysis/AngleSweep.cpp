@@ -395,13 +395,34 @@ void assemble(const RunConfig& c, Progress& p) {
 
 RunConfig first_stage(const RunConfig& c) {
   RunConfig first = c;  // the sweep sets theta itself: the log's gravity line shows its start
-  first.setup.gravity.theta_deg = c.sweep.theta_start;
+  const SweepSpec& s = c.sweep;
+  first.setup.gravity.theta_deg = s.raise_only ? s.raise_from + s.raise_step : s.theta_start;
   return first;
+}
+
+// raise_from: the scene must be a pile at rest, or the first raise stage would call a flow
+// that never stopped "started" and report a theta_m that is not one.
+void require_at_rest(const RunConfig& c, const Scene& scene) {
+  const HostParticles& h = scene.particles;
+  double ke = 0;
+  int flowing = 0;
+  for (int i = 0; i < h.n; ++i) {
+    if (h.flag(i) != Flowing) continue;
+    ++flowing;
+    ke += 0.5 * h.mass(i) * (h.v(i, 0) * h.v(i, 0) + h.v(i, 1) * h.v(i, 1) + h.v(i, 2) * h.v(i, 2));
+  }
+  const double per = flowing ? ke / flowing : 0;
+  if (per > c.sweep.ke_stop)
+    throw ConfigError(c.source + ": key 'sweep.raise_from' needs a scene at rest, and this one has KE/N = " + number_text(per) +
+                      " above sweep.ke_stop = " + number_text(c.sweep.ke_stop) +
+                      " (start from the state of a pile that stopped, e.g. a sweep's checkpoint between raise stages)");
 }
 
 std::string describe_sweep(const RunConfig& c) {
   const SweepSpec& s = c.sweep;
   std::ostringstream log;
+  if (s.raise_only)
+    log << "sweep: raise only, from the scene at rest at theta = " << s.raise_from << " deg (sweep.raise_from; no lowering, no theta_r)\n";
   log << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
       << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
@@ -493,6 +514,12 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log_to, bool resume) {
     log << "resumed from " << c.checkpoint << " after " << p.stages.size() << " stages";
     if (p.stage.windows > 0) log << " and " << p.stage.windows << " windows of the next";
     log << "\n";
+  } else if (s.raise_only) {
+    require_at_rest(c, scene);
+    p.phase = Progress::Raising;
+    p.at_rest = s.raise_from;
+    p.theta = s.raise_from + s.raise_step;
+    pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene, log));
   } else {
     p.theta = p.flowing_theta = s.theta_start;
     pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene, log));
@@ -506,8 +533,11 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log_to, bool resume) {
   }
   assemble(c, p);
   const SweepResult& result = p.result;
-  log << std::fixed << std::setprecision(3) << "theta_r in [" << result.theta_r_lo << ", " << result.theta_r_hi << "] deg";
+  log << std::fixed << std::setprecision(3);
+  if (s.raise_only) log << "raised from rest at " << s.raise_from << " deg";
+  else log << "theta_r in [" << result.theta_r_lo << ", " << result.theta_r_hi << "] deg";
   if (result.theta_m_hi > 0) log << ", theta_m in (" << result.theta_m_lo << ", " << result.theta_m_hi << "] deg";
+  else if (s.raise_only) log << ", at rest up to " << p.at_rest << " deg (raise_max " << s.raise_max << ")";
   log << "; wrote " << c.output << "\n";
   return result;
 }

@@ -21,6 +21,10 @@ struct SweepSpec {
   int bisections = 3;
   double raise_step = 0.5;    // degrees, when raising theta from rest to find theta_m
   double raise_max = 30.0;
+  // Set (raise_from key): the scene is a pile at rest at raise_from degrees, and the sweep only
+  // raises it from there (no lowering, no theta_r): how a raise carries into a new checkout.
+  bool raise_only = false;
+  double raise_from = 0;
   double ke_start = 1e-3;
 };
 

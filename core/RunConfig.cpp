@@ -132,9 +132,13 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
   t.get("raise_step", s.raise_step, 0.001, 45);
   t.get("raise_max", s.raise_max, -90, 90);
   t.get("ke_start", s.ke_start, 0, 1e6);
+  s.raise_only = t.has("raise_from");
+  t.get("raise_from", s.raise_from, -90, 90);
   if (s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + number_text(s.theta_start) + ")");
   if (s.max_windows < s.min_windows) t.fail("max_windows", "must be >= min_windows");
   if (s.ke_start <= s.ke_stop) t.fail("ke_start", "must be above ke_stop");
+  if (s.raise_only && s.raise_from + s.raise_step > s.raise_max + 1e-9)
+    t.fail("raise_from", "plus raise_step (" + number_text(s.raise_step) + ") must not exceed raise_max (" + number_text(s.raise_max) + ")");
   t.reject_unknown();
 }
 

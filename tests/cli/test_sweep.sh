@@ -78,6 +78,41 @@ for bad in "--theta-r 9;true" "--fit-below 100"; do
   fi
 done
 
+# sweep.raise_from: the raise alone, from the finished sweep's pile at rest at theta_r_lo (the
+# state its raise started from), up to raise_max = 16.5 deg. Its two stages repeat the full
+# sweep's first two raise stages: same angles and outcomes, and a first window whose mean KE/N
+# agrees within 1% (not bit for bit: a state scene's first force evaluation re-truncates the
+# springs of sliding contacts, docs/config.md).
+rest=(--set scene.kind=\"state\" --set scene.state_file=\"$tmp/sweep.h5.checkpoint\" --set sweep.raise_max=16.5)
+"$repose" sweep "$tmp/sweep.toml" "${rest[@]}" --set scene.state_group=\"/sweep_progress/rest\" --set sweep.raise_from=10.5 \
+  --set output.file=\"$tmp/raise.h5\" > "$tmp/raise.log" 2>&1 || { cat "$tmp/raise.log"; exit 1; }
+grep -q "raised from rest at 10.500 deg, at rest up to 16.500 deg" "$tmp/raise.log" || { tail -3 "$tmp/raise.log"; exit 1; }
+grep -q "gravity: g = 1 at theta = 13.5 deg" "$tmp/raise.log" || { echo "raise_from: wrong first-stage gravity line"; exit 1; }
+/usr/bin/python3 - "$tmp/raise.h5" "$tmp/sweep.h5" <<'PY'
+import sys, h5py, numpy as np
+raise_only, full = h5py.File(sys.argv[1], "r")["sweep"], h5py.File(sys.argv[2], "r")["sweep"]
+theta, outcome = raise_only["theta"][()], raise_only["outcome"][()]
+k = int(np.argmin(np.abs(full["theta"][()] - 13.5)))  # the full sweep's first raise stage
+assert np.allclose(theta, [13.5, 16.5]) and np.allclose(full["theta"][k:k + 2], theta), (theta, full["theta"][()])
+assert np.array_equal(outcome, full["outcome"][k:k + 2]), (outcome, full["outcome"][()])
+assert raise_only.attrs["theta_r_hi"] == 0 and raise_only.attrs["theta_m_hi"] == 0
+def first_window(s):  # the mean KE/N of the thermo rows within the stage's first window of 8000 steps
+    step, ke = s["thermo/step"][()], s["thermo/ke_trans"][()]
+    return ke[step - step[0] <= 8000].mean()
+a, b = first_window(raise_only["stage_0"]), first_window(full[f"stage_{k}"])
+assert abs(a / b - 1) < 0.01, (a, b)
+print(f"raise_from: stages {theta} {outcome} as the full sweep's; first window KE/N {a:.4e} vs {b:.4e}")
+PY
+# A scene that is not at rest, and a raise_from with no room below raise_max, are refused
+# before anything is written.
+refused() {
+  set +e; "$repose" sweep "$tmp/sweep.toml" "${rest[@]}" --set output.file=\"$tmp/bad.h5\" "$@" > "$tmp/bad.log" 2>&1; local rc=$?; set -e
+  [[ $rc -ne 0 ]] && grep -q "'sweep.raise_from'\|key 'raise_from'" "$tmp/bad.log" && ! ls "$tmp" | grep -q "^bad.h5" ||
+    { echo "raise_from $*: exit $rc"; cat "$tmp/bad.log"; ls "$tmp"; exit 1; }
+}
+refused --set scene.state_group=\"/sweep_progress/flowing\" --set sweep.raise_from=12
+refused --set sweep.raise_from=15
+
 # Killed three times (SIGKILL, SIGTERM, SIGKILL), each at a random moment after the running process
 # has finished a window (every window is checkpointed), and resumed each time: the sweep ends with
 # the uninterrupted sweep's output, bit for bit.
