@@ -215,11 +215,13 @@ struct Progress {
   double theta = 0;         // the next stage's angle
   int bisection = 0;        // trials done
   double flowing_theta = 0; // the last angle that flowed while lowering
-  double at_rest = 0;       // raising: the last angle at which the pile stayed at rest
+  double at_rest = 0;       // raising: the last angle at which the flow did not start
+  double rest_theta = 0;    // the angle at which `rest` stopped
   SweepResult result;
   std::vector<Stage> stages;
   // The continuing pipeline's state (mid-stage: the running stage's, at its last window); the
-  // bracket's flowing top and stopped bottom.
+  // bracket's flowing top; the pile at rest at the highest angle it stopped (theta_r_lo, then each
+  // raise stage that stopped): a raise carries into a new checkout from there (sweep.raise_from).
   EngineState current, flowing, rest;
   StagePartial stage;  // the stage under way (windows = 0 between stages)
 };
@@ -235,7 +237,8 @@ void save(const RunConfig& c, const Scene& scene, const Progress& p, AnalysisSta
   write_checkpoint(c.checkpoint, ck, [&](Hdf5File& out) {
     const SweepResult& r = p.result;
     out.write("/sweep_progress/numbers", std::vector<double>{double(p.phase), p.theta, double(p.bisection), p.flowing_theta,
-                                                             p.at_rest, r.theta_r_lo, r.theta_r_hi, r.theta_m_lo, r.theta_m_hi}, {9});
+                                                             p.at_rest, r.theta_r_lo, r.theta_r_hi, r.theta_m_lo, r.theta_m_hi,
+                                                             p.rest_theta}, {10});
     std::vector<double> stages;
     for (const Stage& st : p.stages) stages.insert(stages.end(), {st.theta, double(int(st.outcome)), st.ke_mean, st.ke_last});
     out.write("/sweep_progress/stages", stages, {hsize_t(p.stages.size()), 4});
@@ -260,10 +263,11 @@ Progress load(const RunConfig& c) {
   if (!in.has("/sweep_progress/numbers")) throw ConfigError(c.checkpoint + ": not a sweep's checkpoint (it was written by `repose run`)");
   const auto n = in.doubles("/sweep_progress/numbers");
   const auto st = in.doubles("/sweep_progress/stages");
-  if (n.size() != 9 || st.size() % 4 != 0) throw std::runtime_error(c.checkpoint + ": /sweep_progress has the wrong shape");
+  if ((n.size() != 9 && n.size() != 10) || st.size() % 4 != 0) throw std::runtime_error(c.checkpoint + ": /sweep_progress has the wrong shape");
   Progress p;
   p.phase = int(n[0]); p.theta = n[1]; p.bisection = int(n[2]); p.flowing_theta = n[3]; p.at_rest = n[4];
   p.result = SweepResult{n[5], n[6], n[7], n[8], 0};
+  p.rest_theta = n.size() == 10 ? n[9] : n[5];  // checkpoints before rest_theta kept the rest at theta_r_lo
   for (std::size_t k = 0; k < st.size(); k += 4) p.stages.push_back(Stage{st[k], Outcome(int(st[k + 1])), st[k + 2], st[k + 3]});
   p.current = ck.state;
   if (in.has("/sweep_progress/flowing/gid")) p.flowing = read_engine_state(in, "/sweep_progress/flowing");
@@ -309,6 +313,7 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
       r.theta_r_lo = p.theta;
       r.theta_r_hi = p.flowing_theta;
       p.rest = pipe->engine->state();
+      p.rest_theta = p.theta;
       if (s.bisections > 0 && r.theta_r_hi > r.theta_r_lo) p.phase = Progress::Bisecting; else start_raising();
     } else {
       p.flowing = pipe->engine->state();
@@ -328,6 +333,7 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
     if (st.outcome == Outcome::Stopped) {
       r.theta_r_lo = mid;
       p.rest = trial.engine->state();
+      p.rest_theta = mid;
     } else {
       r.theta_r_hi = mid;
       p.flowing = trial.engine->state();
@@ -341,6 +347,10 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
       r.theta_m_hi = p.theta;
       p.phase = Progress::Done;
     } else {
+      if (st.outcome == Outcome::Stopped) {  // not a creep at the window limit
+        p.rest = pipe->engine->state();
+        p.rest_theta = p.theta;
+      }
       p.at_rest = p.theta;
       p.theta += s.raise_step;
       if (p.theta > s.raise_max + 1e-9) p.phase = Progress::Done;
@@ -472,6 +482,8 @@ void sweep_status(const RunConfig& c, std::ostream& log, bool preview) {
   log << "\n";
   if (r.theta_r_hi > 0) log << "theta_r in [" << r.theta_r_lo << ", " << r.theta_r_hi << "] deg\n";
   if (r.theta_m_hi > 0) log << "theta_m in (" << r.theta_m_lo << ", " << r.theta_m_hi << "] deg\n";
+  if (p.rest.particles.n > 0)
+    log << "pile at rest at theta " << p.rest_theta << " deg: /sweep_progress/rest (a state scene for sweep.raise_from)\n";
   if (!preview || p.stages.empty()) return;
   const std::string path = c.output + ".preview.h5";
   write_output(c, p, path);

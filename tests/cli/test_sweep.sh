@@ -3,7 +3,9 @@
 # flow stops, theta_r bracketed and bisected, theta raised from the pile at rest until it flows
 # again; checks the log's gravity line (the first stage's), the bracket arithmetic, that every
 # stopped stage ended below ke_stop and every bracket top still flowed, that theta_m >= theta_r
-# (a pile restarts only above where it stopped), and that `repose plot` makes the sweep's
+# (a pile restarts only above where it stopped), that the checkpoint's pile at rest is the one at
+# the highest stopped angle, that a raise from that pile (sweep.raise_from) repeats the full
+# sweep's raise, and that `repose plot` makes the sweep's
 # figures, the tau_c fits (also against a given theta_r, over chosen stages), the table of the
 # paper's observables stage by stage, and the stages' rheology table.
 #   test_sweep.sh REPOSE_BINARY
@@ -20,6 +22,24 @@ grep "theta_r in" "$tmp/log"
 "$repose" sweep "$tmp/sweep.toml" --status > "$tmp/status" 2>&1 || { cat "$tmp/status"; exit 1; }
 grep -q "^now: done" "$tmp/status" && grep -q "theta_r in \[10.500, 12.000\] deg" "$tmp/status" &&
   (( $(grep -c "^  stage [0-9]*: theta" "$tmp/status") == 11 )) || { echo "--status of the finished sweep:"; cat "$tmp/status"; exit 1; }
+# /sweep_progress/rest holds the pile at rest at the highest angle at which a stage stopped (the
+# last raise stage that stayed at rest, not one that crept to the window limit), and --status says so.
+/usr/bin/python3 - "$tmp/sweep.h5" "$tmp/sweep.h5.checkpoint" "$tmp/status" <<'PY'
+import sys, h5py, numpy as np
+sw, ck = h5py.File(sys.argv[1], "r")["sweep"], h5py.File(sys.argv[2], "r")
+def outcome(s):
+    o = s.attrs["outcome"]
+    return o.decode() if isinstance(o, bytes) else o
+top = max(float(s.attrs["theta"]) for k, s in sw.items() if k.startswith("stage_") and outcome(s) == "stopped")
+assert top > sw.attrs["theta_r_lo"], (top, sw.attrs["theta_r_lo"])
+said = [l for l in open(sys.argv[3]) if l.startswith("pile at rest at theta")]
+assert said and abs(float(said[0].split()[5]) - top) < 1e-9, (said, top)
+rest = ck["sweep_progress/rest"]
+flowing = rest["flag"][()] == 0
+ke = 0.5 * (rest["mass"][()][flowing, None] * rest["v"][()][flowing] ** 2).sum() / flowing.sum()
+assert ke < sw.attrs["ke_stop"], ke
+print(f"rest group: the pile at {top} deg, KE/N {ke:.2e}")
+PY
 # The sweep sets theta itself: the log's gravity line shows the first stage's, not gravity.theta.
 grep -q "gravity: g = 1 at theta = 24 deg" "$tmp/log" || { echo "log: wrong first-stage gravity line"; grep "gravity:" "$tmp/log"; exit 1; }
 /usr/bin/python3 - "$tmp/sweep.h5" <<'PY'
@@ -77,41 +97,6 @@ for bad in "--theta-r 9;true" "--fit-below 100"; do
     echo "plot $bad:"; cat "$tmp/bad.log"; exit 1
   fi
 done
-
-# sweep.raise_from: the raise alone, from the finished sweep's pile at rest at theta_r_lo (the
-# state its raise started from), up to raise_max = 16.5 deg. Its two stages repeat the full
-# sweep's first two raise stages: same angles and outcomes, and a first window whose mean KE/N
-# agrees within 1% (not bit for bit: a state scene's first force evaluation re-truncates the
-# springs of sliding contacts, docs/config.md).
-rest=(--set scene.kind=\"state\" --set scene.state_file=\"$tmp/sweep.h5.checkpoint\" --set sweep.raise_max=16.5)
-"$repose" sweep "$tmp/sweep.toml" "${rest[@]}" --set scene.state_group=\"/sweep_progress/rest\" --set sweep.raise_from=10.5 \
-  --set output.file=\"$tmp/raise.h5\" > "$tmp/raise.log" 2>&1 || { cat "$tmp/raise.log"; exit 1; }
-grep -q "raised from rest at 10.500 deg, at rest up to 16.500 deg" "$tmp/raise.log" || { tail -3 "$tmp/raise.log"; exit 1; }
-grep -q "gravity: g = 1 at theta = 13.5 deg" "$tmp/raise.log" || { echo "raise_from: wrong first-stage gravity line"; exit 1; }
-/usr/bin/python3 - "$tmp/raise.h5" "$tmp/sweep.h5" <<'PY'
-import sys, h5py, numpy as np
-raise_only, full = h5py.File(sys.argv[1], "r")["sweep"], h5py.File(sys.argv[2], "r")["sweep"]
-theta, outcome = raise_only["theta"][()], raise_only["outcome"][()]
-k = int(np.argmin(np.abs(full["theta"][()] - 13.5)))  # the full sweep's first raise stage
-assert np.allclose(theta, [13.5, 16.5]) and np.allclose(full["theta"][k:k + 2], theta), (theta, full["theta"][()])
-assert np.array_equal(outcome, full["outcome"][k:k + 2]), (outcome, full["outcome"][()])
-assert raise_only.attrs["theta_r_hi"] == 0 and raise_only.attrs["theta_m_hi"] == 0
-def first_window(s):  # the mean KE/N of the thermo rows within the stage's first window of 8000 steps
-    step, ke = s["thermo/step"][()], s["thermo/ke_trans"][()]
-    return ke[step - step[0] <= 8000].mean()
-a, b = first_window(raise_only["stage_0"]), first_window(full[f"stage_{k}"])
-assert abs(a / b - 1) < 0.01, (a, b)
-print(f"raise_from: stages {theta} {outcome} as the full sweep's; first window KE/N {a:.4e} vs {b:.4e}")
-PY
-# A scene that is not at rest, and a raise_from with no room below raise_max, are refused
-# before anything is written.
-refused() {
-  set +e; "$repose" sweep "$tmp/sweep.toml" "${rest[@]}" --set output.file=\"$tmp/bad.h5\" "$@" > "$tmp/bad.log" 2>&1; local rc=$?; set -e
-  [[ $rc -ne 0 ]] && grep -q "'sweep.raise_from'\|key 'raise_from'" "$tmp/bad.log" && ! ls "$tmp" | grep -q "^bad.h5" ||
-    { echo "raise_from $*: exit $rc"; cat "$tmp/bad.log"; ls "$tmp"; exit 1; }
-}
-refused --set scene.state_group=\"/sweep_progress/flowing\" --set sweep.raise_from=12
-refused --set sweep.raise_from=15
 
 # Killed three times (SIGKILL, SIGTERM, SIGKILL), each at a random moment after the running process
 # has finished a window (every window is checkpointed), and resumed each time: the sweep ends with
@@ -176,13 +161,60 @@ set +e
 rc=$?
 set -e
 [[ $rc -ne 0 ]] && grep -q -- "--preview" "$tmp/stage_plot.log" || { echo "plot of a stage file: exit $rc"; cat "$tmp/stage_plot.log"; exit 1; }
+"$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 &
+pid=$!
+# A fifth stop (SIGTERM) once the descent has stopped for good (10.5 deg, the bracket's bottom) and
+# before the first raise stage ends: the checkpoint's pile at rest is then the one at theta_r_lo,
+# kept for the raise_from test below.
+await grep -q "stage /sweep/stage_5: theta 10.500 stopped" "$tmp/killed.log"
+kill -TERM $pid
+set +e; wait $pid; rc=$?; set -e
+[[ $rc -eq 143 ]] || { echo "SIGTERM after the descent: exit $rc, not 143"; tail -3 "$tmp/killed.log"; exit 1; }
+expect_resume
+cp "$tmp/killed.h5.checkpoint" "$tmp/at_rest.checkpoint"
+grep -q "^pile at rest at theta 10.500 deg" "$tmp/status" || { echo "--status after the descent:"; cat "$tmp/status"; exit 1; }
 "$repose" sweep "$tmp/sweep.toml" --set output.file=\"$tmp/killed.h5\" --resume >> "$tmp/killed.log" 2>&1 || { echo "the last resume failed"; tail -5 "$tmp/killed.log"; exit 1; }
 grep "resumed from" "$tmp/killed.log"
-(( $(grep -c "resumed from" "$tmp/killed.log") == 4 )) || { echo "not four resumes logged"; exit 1; }
+(( $(grep -c "resumed from" "$tmp/killed.log") == 5 )) || { echo "not five resumes logged"; exit 1; }
 grep -q "windows of the next" "$tmp/killed.log" || { echo "no resume within a stage"; exit 1; }
-grep "resumed from" "$tmp/killed.log" | tail -1 | grep -q "after 5 stages and [0-9]* windows of the next" ||
+grep "resumed from" "$tmp/killed.log" | sed -n 4p | grep -q "after 5 stages and [0-9]* windows of the next" ||
   { echo "the bisection kill did not resume within the trial"; exit 1; }
 diff <(sed 's/.*checkpoint //' <(grep "resumed from" "$tmp/killed.log")) "$tmp/expected" ||
   { echo "--status did not say where the resumes began"; exit 1; }
 ls "$tmp" | grep -q "\.w_[0-9]*\.h5$" && { echo "window files left behind"; ls "$tmp"; exit 1; }
 /usr/bin/python3 "$(dirname "$0")/same_outputs.py" "$tmp/sweep.h5" "$tmp/killed.h5" "identical to the uninterrupted sweep"
+
+# sweep.raise_from: the raise alone, from the pile at rest at theta_r_lo that the checkpoint held
+# between the descent and the first raise stage (the state the full sweep's raise started from), up to raise_max = 16.5 deg. Its two stages repeat the full
+# sweep's first two raise stages: same angles and outcomes, and a first window whose mean KE/N
+# agrees within 1% (not bit for bit: a state scene's first force evaluation re-truncates the
+# springs of sliding contacts, docs/config.md).
+rest=(--set scene.kind=\"state\" --set scene.state_file=\"$tmp/at_rest.checkpoint\" --set sweep.raise_max=16.5)
+"$repose" sweep "$tmp/sweep.toml" "${rest[@]}" --set scene.state_group=\"/sweep_progress/rest\" --set sweep.raise_from=10.5 \
+  --set output.file=\"$tmp/raise.h5\" > "$tmp/raise.log" 2>&1 || { cat "$tmp/raise.log"; exit 1; }
+grep -q "raised from rest at 10.500 deg, at rest up to 16.500 deg" "$tmp/raise.log" || { tail -3 "$tmp/raise.log"; exit 1; }
+grep -q "gravity: g = 1 at theta = 13.5 deg" "$tmp/raise.log" || { echo "raise_from: wrong first-stage gravity line"; exit 1; }
+/usr/bin/python3 - "$tmp/raise.h5" "$tmp/sweep.h5" <<'PY'
+import sys, h5py, numpy as np
+raise_only, full = h5py.File(sys.argv[1], "r")["sweep"], h5py.File(sys.argv[2], "r")["sweep"]
+theta, outcome = raise_only["theta"][()], raise_only["outcome"][()]
+k = int(np.argmin(np.abs(full["theta"][()] - 13.5)))  # the full sweep's first raise stage
+assert np.allclose(theta, [13.5, 16.5]) and np.allclose(full["theta"][k:k + 2], theta), (theta, full["theta"][()])
+assert np.array_equal(outcome, full["outcome"][k:k + 2]), (outcome, full["outcome"][()])
+assert raise_only.attrs["theta_r_hi"] == 0 and raise_only.attrs["theta_m_hi"] == 0
+def first_window(s):  # the mean KE/N of the thermo rows within the stage's first window of 8000 steps
+    step, ke = s["thermo/step"][()], s["thermo/ke_trans"][()]
+    return ke[step - step[0] <= 8000].mean()
+a, b = first_window(raise_only["stage_0"]), first_window(full[f"stage_{k}"])
+assert abs(a / b - 1) < 0.01, (a, b)
+print(f"raise_from: stages {theta} {outcome} as the full sweep's; first window KE/N {a:.4e} vs {b:.4e}")
+PY
+# A scene that is not at rest, and a raise_from with no room below raise_max, are refused
+# before anything is written.
+refused() {
+  set +e; "$repose" sweep "$tmp/sweep.toml" "${rest[@]}" --set output.file=\"$tmp/bad.h5\" "$@" > "$tmp/bad.log" 2>&1; local rc=$?; set -e
+  [[ $rc -ne 0 ]] && grep -q "'sweep.raise_from'\|key 'raise_from'" "$tmp/bad.log" && ! ls "$tmp" | grep -q "^bad.h5" ||
+    { echo "raise_from $*: exit $rc"; cat "$tmp/bad.log"; ls "$tmp"; exit 1; }
+}
+refused --set scene.state_group=\"/sweep_progress/flowing\" --set sweep.raise_from=12
+refused --set sweep.raise_from=15
