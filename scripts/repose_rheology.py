@@ -43,8 +43,12 @@ Reduced units throughout: d = m = g = 1, as the configuration's defaults (docs/c
 - The forecast (--forecast CONFIG.toml): the descent run on from the last stage given under
   that configuration's sweep protocol, stage lengths from the change test applied to u^2: where
   the sweep will stop and how far behind the steady states it will be, before paying for it.
+- A given line (--line MU_S B): the predictions above use it instead of the line fitted to these
+  stages, for stages that are not steady themselves (a flow raised from below, whose relaxation
+  tests another sweep's mu(I)).
 
 Usage: repose_rheology.py SWEEP.h5 [STAGE.h5 ...] [--out DIR] [--stem NAME] [--forecast CONFIG.toml]
+       [--line MU_S B]
 Writes DIR/NAME.txt (the table and the fit) and DIR/NAME.png. `repose plot SWEEP.h5` draws the
 same figure and table (NAME_rheology.*)."""
 import argparse
@@ -247,7 +251,9 @@ def mu_of_i(rows):
     return coef[0], coef[1], np.sqrt(cov[0, 0]), np.sqrt(cov[1, 1])
 
 
-def table(rows):
+def table(rows, line=None):
+    """The report, and the mu(I) line (mu_s, b) it used: `line` where given, else fitted to the
+    stages' steady bins (mu_of_i)."""
     head = ("# stage theta outcome windows phi_bulk h u_surf u_mean/u_surf u_0 rms_fit/u_surf I_bagnold I mu "
             "tan_theta mu(z0) a_pred a_pred_err a_meas a_meas_err rho_p/rho_sphere")
     lines = [head]
@@ -257,9 +263,14 @@ def table(rows):
                      f"{r['rms_fit'] / r['u_surf']:.4f} {r['I_bagnold']:.4f} {r['I']:.4f} {r['mu']:.4f} "
                      f"{np.tan(np.radians(r['theta'])):.4f} {r['mu_0']:.4f} {r['a_pred']:.3e} {r['a_pred_err']:.1e} {r['a_meas']:.3e} "
                      f"{r['a_err']:.1e} {r['rho']:.4f}")
-    mu_s, b, e_mu, e_b = mu_of_i(rows)
-    lines.append(f"# mu(I) = mu_s + b I over the steady stages' bins from 0.2 h to 0.8 h: mu_s = {mu_s:.4f} +- {e_mu:.4f}, b = {b:.3f} +- {e_b:.3f}, "
-                 f"theta_s = atan(mu_s) = {np.degrees(np.arctan(mu_s)):.2f} deg")
+    if line is None:
+        mu_s, b, e_mu, e_b = mu_of_i(rows)
+        lines.append(f"# mu(I) = mu_s + b I over the steady stages' bins from 0.2 h to 0.8 h: mu_s = {mu_s:.4f} +- {e_mu:.4f}, "
+                     f"b = {b:.3f} +- {e_b:.3f}, theta_s = atan(mu_s) = {np.degrees(np.arctan(mu_s)):.2f} deg")
+    else:
+        mu_s, b = line
+        lines.append(f"# mu(I) = mu_s + b I given (--line), not fitted: mu_s = {mu_s:.4f}, b = {b:.3f}, "
+                     f"theta_s = atan(mu_s) = {np.degrees(np.arctan(mu_s)):.2f} deg")
     lines.append("# relaxation of the mean velocity above z0: stage theta u_first u_end u_ss_fit u_ss_err tau_fit tau_err "
                  "u_ss_pred tau_pred")
     for k, r in enumerate(rows):
@@ -365,9 +376,11 @@ def main():
     ap.add_argument("--stem", default="rheology")
     ap.add_argument("--forecast", metavar="CONFIG.toml",
                     help="also run the rest of the descent forward under this configuration's [sweep] protocol")
+    ap.add_argument("--line", nargs=2, type=float, metavar=("MU_S", "B"),
+                    help="use this mu(I) line (from another sweep's steady stages) instead of fitting one to these stages")
     a = ap.parse_args()
     rows = stages_of(a.files)
-    report, fit = table(rows)
+    report, fit = table(rows, a.line)
     if a.forecast:
         import tomllib
         with open(a.forecast, "rb") as f:

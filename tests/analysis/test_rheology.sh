@@ -11,7 +11,8 @@
 # steady velocity must be a steady layer's mean velocity, and its relaxation time must be the
 # distance from steady over the deceleration of a layer off it (both to 2e-3); the descent
 # chained through lowering stages must follow an RK4 solution of the momentum balance, stop
-# included (1e-6); a file that is not a sweep output is refused.
+# included (1e-6); a line given with --line replaces the fitted one (the closed-form u_ss and tau
+# under it); a file that is not a sweep output is refused.
 #   test_rheology.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
@@ -174,6 +175,21 @@ PY
 /usr/bin/python3 "$scripts/repose_rheology.py" "$tmp"/s.h5.stage_*.h5 --out "$tmp/out" > "$tmp/log"
 test -s "$tmp/out/rheology.txt" && test -s "$tmp/out/rheology.png"
 grep -q 'mu_s = 0.3600' "$tmp/out/rheology.txt"
+# --line: the given line, not the fitted one, in the report and in the relaxation rows. The
+# exponential stage (21.5 deg) must get the closed-form u_ss and tau of a layer of phi 0.58 and
+# h 30 under mu = 0.35 + 0.8 I.
+/usr/bin/python3 "$scripts/repose_rheology.py" "$tmp"/s.h5.stage_*.h5 --out "$tmp/out3" --line 0.35 0.8 > /dev/null
+grep -q 'given (--line), not fitted: mu_s = 0.3500, b = 0.800' "$tmp/out3/rheology.txt"
+/usr/bin/python3 - "$tmp/out3/rheology.txt" <<'PY'
+import sys, numpy as np
+row = [l.split() for l in open(sys.argv[1]) if l.startswith("# 5 21.500 ")]
+assert len(row) == 1, row
+th, h, phi = np.radians(21.5), 30.0, 0.58
+u_ss = 0.4 * (np.tan(th) - 0.35) / 0.8 * np.sqrt(phi * np.cos(th)) * h ** 1.5
+tau = h ** 1.5 * np.sqrt(phi * np.cos(th)) / (2.5 * 0.8 * np.cos(th))
+assert abs(float(row[0][-2]) - u_ss) < 1e-3 and abs(float(row[0][-1]) - tau) < 0.1, (row, u_ss, tau)
+print(f"--line: u_ss {row[0][-2]} (closed form {u_ss:.3f}), tau {row[0][-1]} ({tau:.1f})")
+PY
 /usr/bin/python3 - "$tmp/plain.h5" <<'PY'
 import sys, h5py
 with h5py.File(sys.argv[1], "w") as f:
