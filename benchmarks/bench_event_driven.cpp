@@ -3,7 +3,8 @@
 // melted. Prints one line per (N, phi) with the event counts that explain the cost (cell
 // crossings and re-predictions per collision) and the energy drift (elastic: round-off only).
 //
-//   bench_event_driven [--cells 30] [--collisions 2e7]     (k = 30: N = 108000)
+//   bench_event_driven [--cells 30] [--collisions 2e7] [--phi 0.3]     (k = 30: N = 108000;
+//   without --phi, phi = 0.3 and then 0.1)
 #include <Kokkos_Core.hpp>
 
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "core/GasScene.hpp"
 #include "core/HardSphereSystem.hpp"
@@ -52,10 +54,12 @@ int main(int argc, char** argv) {
   Kokkos::ScopeGuard kokkos(argc, argv);
   int cells = 30;
   double collisions = 2e7;
+  std::vector<double> phis = {0.3, 0.1};
   for (int k = 1; k + 1 < argc; k += 2) {
     const std::string a = argv[k];
     if (a == "--cells") cells = std::atoi(argv[k + 1]);
     else if (a == "--collisions") collisions = std::atof(argv[k + 1]);
+    else if (a == "--phi") phis = {std::atof(argv[k + 1])};
   }
-  for (double phi : {0.3, 0.1}) measure(cells, phi, collisions);
+  for (double phi : phis) measure(cells, phi, collisions);
 }
