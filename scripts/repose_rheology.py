@@ -47,8 +47,13 @@ Reduced units throughout: d = m = g = 1, as the configuration's defaults (docs/c
   stages, for stages that are not steady themselves (a flow raised from below, whose relaxation
   tests another sweep's mu(I)).
 
+- Segments (--segments TAU): each stage cut into pieces of TAU from its start, with the mean
+  velocity above z0 (the windows whose midpoints fall in the piece), the standard deviation of
+  z (thermo rows) and the share of rows with z > 3.5: how a long stage's flow and its
+  intermittent signatures evolve along it.
+
 Usage: repose_rheology.py SWEEP.h5 [STAGE.h5 ...] [--out DIR] [--stem NAME] [--forecast CONFIG.toml]
-       [--line MU_S B]
+       [--line MU_S B] [--segments TAU]
 Writes DIR/NAME.txt (the table and the fit) and DIR/NAME.png. `repose plot SWEEP.h5` draws the
 same figure and table (NAME_rheology.*)."""
 import argparse
@@ -149,7 +154,25 @@ def stage_rheology(stage):
         r["u_first"], r["u_end"] = means[0], means[-1]
         r["relax"] = relaxation_fit(mid - mid[0], means, span)
         r["t_windows"], r["u_windows"], r["span"] = mid, means, span
+    if "thermo/z_all" in stage:
+        r["thermo_t"], r["z_all"] = stage["thermo/time"][()], stage["thermo/z_all"][()]
     return r
+
+
+def segments(r, length):
+    """The stage cut into segments of `length` tau from its first thermo row: (start, end, the
+    mean of the windows' mean velocities above z0 whose midpoints lie in the segment, the
+    standard deviation of z_all over its thermo rows, the share of those rows with z_all > 3.5,
+    a high-z configuration as repose_stages.py counts them). How a long stage's flow and its
+    intermittent signatures change along it (docs/results.md's 25 tau tables)."""
+    t, z = r["thermo_t"], r["z_all"]
+    out = []
+    for k in range(int(np.ceil((t[-1] - t[0]) / length - 1e-9))):
+        a, b = t[0] + k * length, t[0] + (k + 1) * length
+        u = r["u_windows"][(r["t_windows"] >= a) & (r["t_windows"] < b)]
+        zz = z[(t >= a) & (t < b)]
+        out.append((k * length, (k + 1) * length, u.mean() if len(u) else np.nan, zz.std(), (zz > 3.5).mean()))
+    return out
 
 
 def relaxation_fit(t, u, span):
@@ -251,9 +274,9 @@ def mu_of_i(rows):
     return coef[0], coef[1], np.sqrt(cov[0, 0]), np.sqrt(cov[1, 1])
 
 
-def table(rows, line=None):
+def table(rows, line=None, segment=None):
     """The report, and the mu(I) line (mu_s, b) it used: `line` where given, else fitted to the
-    stages' steady bins (mu_of_i)."""
+    stages' steady bins (mu_of_i); with `segment` (tau), each stage's segments too."""
     head = ("# stage theta outcome windows phi_bulk h u_surf u_mean/u_surf u_0 rms_fit/u_surf I_bagnold I mu "
             "tan_theta mu(z0) a_pred a_pred_err a_meas a_meas_err rho_p/rho_sphere")
     lines = [head]
@@ -288,6 +311,11 @@ def table(rows, line=None):
         for k in sorted({c[0] for c in chain}):
             last = [c for c in chain if c[0] == k][-1]
             lines.append(f"# {k} {rows[k]['theta']:.3f} {last[2]:.3f} {last[3]:.3f}")
+    if segment:
+        lines.append(f"# segments of {segment:g} tau: stage theta t_from t_to u_mean z_std z_above_3.5")
+        for k, r in enumerate(rows):
+            if "z_all" in r and "u_windows" in r:
+                lines += [f"# {k} {r['theta']:.3f} {a:g} {b:g} {u:.3f} {zs:.2f} {hi:.3f}" for a, b, u, zs, hi in segments(r, segment)]
     return "\n".join(lines) + "\n", (mu_s, b)
 
 
@@ -378,9 +406,13 @@ def main():
                     help="also run the rest of the descent forward under this configuration's [sweep] protocol")
     ap.add_argument("--line", nargs=2, type=float, metavar=("MU_S", "B"),
                     help="use this mu(I) line (from another sweep's steady stages) instead of fitting one to these stages")
+    ap.add_argument("--segments", type=float, metavar="TAU",
+                    help="also tabulate each stage in segments of TAU: mean velocity, std of z, share of z > 3.5")
     a = ap.parse_args()
+    if a.segments is not None and not a.segments > 0:
+        sys.exit(f"repose_rheology: --segments {a.segments:g}: the segment length must be a positive time in tau")
     rows = stages_of(a.files)
-    report, fit = table(rows, a.line)
+    report, fit = table(rows, a.line, a.segments)
     if a.forecast:
         import tomllib
         with open(a.forecast, "rb") as f:

@@ -34,6 +34,7 @@ def on_line(theta):  # the c of a layer whose I is on the mu(I) line at mu = tan
     th = np.radians(theta)
     return (np.tan(th) - mu_s) / b * np.sqrt(phi_b * np.cos(th)) / 1.5
 tau_true, amp = 7.0, 0.8
+seg_z = np.array([0.2, 0.6, 1.0, 0.4])  # stage 0's z spread in its four 6 tau segments
 # (theta, outcome, u_0, c, how the windows' velocity changes): four stages on the mu(I) line (one
 # steady, one relaxing exponentially), one off it.
 stages = [(21.0, "steady", 0.0, 0.040, "balance"), (22.0, "steady", 0.1, 0.050, "balance"),
@@ -55,6 +56,9 @@ for k, (theta, outcome, u0, c, change) in enumerate(stages):
         g = f.create_group(f"sweep/stage_{k}")
         g.attrs["theta"], g.attrs["outcome"] = theta, outcome
         g["thermo/time"] = t0 + 0.1 * np.arange(windows * rows_per_window)
+        if k == 0:  # z alternating about 3 by seg_z[s] in segment s of 6 tau: std seg_z[s] exactly
+            rows_z = np.arange(windows * rows_per_window)
+            g["thermo/z_all"] = 3.0 + np.repeat(seg_z, 60) * (-1.0) ** rows_z
 
         def put(p, n, u):
             p["z"], p["packing_fraction"], p["samples"] = z, phi, np.array([float(n)])
@@ -82,6 +86,16 @@ for r, t in zip(rows, truth):
         assert close(r["relax"][0], r["u_end"] - amp * np.exp(-(windows - 1) * 2.0 / tau_true), 1e-6), r["relax"]
     if t["u0"] == 0:
         assert abs(r["u_mean"] / r["u_surf"] - 0.6) < 2e-3, r["u_mean"] / r["u_surf"]
+# Segments of 6 tau of stage 0 (24 tau, 3 windows each): the windows' velocity, which changes at
+# a, averaged over each segment's three window midpoints; z's spread and its share above 3.5.
+segs = rr.segments(rows[0], 6.0)
+r0, mids = rows[0], 2.0 * (np.arange(windows) + 0.5)
+assert [(s[0], s[1]) for s in segs] == [(0, 6), (6, 12), (12, 18), (18, 24)], segs
+for s, (a_, b_, u, zs, hi) in enumerate(segs):
+    u_true = r0["u_windows"].mean() + truth[0]["a"] * (mids[3 * s:3 * s + 3].mean() - mids.mean())
+    assert abs(u - u_true) < 1e-12 and abs(zs - seg_z[s]) < 1e-12 and hi == (0.5 if seg_z[s] > 0.5 else 0.0), (s, u, u_true, zs, hi)
+assert "z_all" not in rows[1]
+print("segments: velocity, z std and z > 3.5 per 6 tau segment", [(round(s[2], 4), round(s[3], 2), s[4]) for s in segs])
 fit = rr.mu_of_i(rows)
 assert abs(fit[0] - mu_s) < 1e-9 and abs(fit[1] - b) < 1e-9, fit
 # What the line predicts: the steady layer's own mean velocity, and for a layer off steady the
@@ -175,6 +189,15 @@ PY
 /usr/bin/python3 "$scripts/repose_rheology.py" "$tmp"/s.h5.stage_*.h5 --out "$tmp/out" > "$tmp/log"
 test -s "$tmp/out/rheology.txt" && test -s "$tmp/out/rheology.png"
 grep -q 'mu_s = 0.3600' "$tmp/out/rheology.txt"
+# --segments: stage 0's four segments in the report, the third with z's spread 1.00 and half its
+# rows above 3.5; a segment length that is not positive is refused before anything is written.
+/usr/bin/python3 "$scripts/repose_rheology.py" "$tmp"/s.h5.stage_*.h5 --out "$tmp/out4" --segments 6 > /dev/null
+test "$(grep -cE '^# 0 21.000 [0-9]+ [0-9]+ ' "$tmp/out4/rheology.txt")" = 4
+grep -q '^# 0 21.000 12 18 [0-9.]* 1.00 0.500$' "$tmp/out4/rheology.txt"
+if /usr/bin/python3 "$scripts/repose_rheology.py" "$tmp"/s.h5.stage_*.h5 --out "$tmp/out5" --segments 0 2> "$tmp/err"; then
+  echo "--segments 0 was accepted"; exit 1
+fi
+grep -q 'segment length must be a positive' "$tmp/err" && test ! -e "$tmp/out5/rheology.txt"
 # --line: the given line, not the fitted one, in the report and in the relaxation rows. The
 # exponential stage (21.5 deg) must get the closed-form u_ss and tau of a layer of phi 0.58 and
 # h 30 under mu = 0.35 + 0.8 I.
