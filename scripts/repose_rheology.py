@@ -160,18 +160,19 @@ def stage_rheology(stage):
 
 
 def segments(r, length):
-    """The stage cut into segments of `length` tau from its first thermo row: (start, end, the
-    mean of the windows' mean velocities above z0 whose midpoints lie in the segment, the
-    standard deviation of z_all over its thermo rows, the share of those rows with z_all > 3.5,
-    a high-z configuration as repose_stages.py counts them). How a long stage's flow and its
+    """The stage cut into segments of `length` tau from its first thermo row, the last one ending
+    with the stage: (start, end, the mean of the windows' mean velocities above z0 whose
+    midpoints lie in the segment, the standard deviation of z_all over its thermo rows, the share
+    of those rows with z_all > 3.5, a high-z configuration as repose_stages.py counts them). How a long stage's flow and its
     intermittent signatures change along it (docs/results.md's 25 tau tables)."""
     t, z = r["thermo_t"], r["z_all"]
+    span = (t[-1] - t[0]) * len(t) / (len(t) - 1)  # the stage's length: the last segment may be shorter
     out = []
     for k in range(int(np.ceil((t[-1] - t[0]) / length - 1e-9))):
         a, b = t[0] + k * length, t[0] + (k + 1) * length
         u = r["u_windows"][(r["t_windows"] >= a) & (r["t_windows"] < b)]
         zz = z[(t >= a) & (t < b)]
-        out.append((k * length, (k + 1) * length, u.mean() if len(u) else np.nan, zz.std(), (zz > 3.5).mean()))
+        out.append((k * length, min((k + 1) * length, span), u.mean() if len(u) else np.nan, zz.std(), (zz > 3.5).mean()))
     return out
 
 

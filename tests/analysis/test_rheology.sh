@@ -95,6 +95,8 @@ for s, (a_, b_, u, zs, hi) in enumerate(segs):
     u_true = r0["u_windows"].mean() + truth[0]["a"] * (mids[3 * s:3 * s + 3].mean() - mids.mean())
     assert abs(u - u_true) < 1e-12 and abs(zs - seg_z[s]) < 1e-12 and hi == (0.5 if seg_z[s] > 0.5 else 0.0), (s, u, u_true, zs, hi)
 assert "z_all" not in rows[1]
+last = rr.segments(rows[0], 5.0)  # 24 tau in segments of 5: the fifth is the stage's last 4 tau
+assert len(last) == 5 and abs(last[-1][0] - 20) < 1e-12 and abs(last[-1][1] - 24) < 1e-9, last
 print("segments: velocity, z std and z > 3.5 per 6 tau segment", [(round(s[2], 4), round(s[3], 2), s[4]) for s in segs])
 fit = rr.mu_of_i(rows)
 assert abs(fit[0] - mu_s) < 1e-9 and abs(fit[1] - b) < 1e-9, fit
