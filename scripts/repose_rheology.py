@@ -145,9 +145,8 @@ def stage_rheology(stage):
              core_I=inertial[core], core_mu=mu[core], zeta=z - base, u_profile=u, phi_profile=phi)
     r["a_meas"], r["a_err"], r["a_pred_err"] = np.nan, np.nan, np.nan
     if r["windows"] >= 3:
-        t = stage["thermo/time"][()]
-        span = (t[-1] - t[0]) * len(t) / (len(t) - 1)
-        mid = t[0] + (np.arange(r["windows"]) + 0.5) * span / r["windows"]
+        start, span = stage_clock(stage["thermo/time"][()])
+        mid = start + (np.arange(r["windows"]) + 0.5) * span / r["windows"]
         means, mus = window_means(stage, b0)
         r["a_meas"], r["a_err"] = slope(mid, means)
         r["a_pred_err"] = np.cos(th) * np.std(mus, ddof=1) / np.sqrt(len(mus))
@@ -159,19 +158,29 @@ def stage_rheology(stage):
     return r
 
 
+def stage_clock(t):
+    """(start, span) of a stage from its thermo times: the engine writes a row at the end of each
+    interval, so the first row comes one interval after the start."""
+    span = (t[-1] - t[0]) * len(t) / (len(t) - 1)
+    return t[0] - span / len(t), span
+
+
 def segments(r, length):
-    """The stage cut into segments of `length` tau from its first thermo row, the last one ending
-    with the stage: (start, end, the mean of the windows' mean velocities above z0 whose
-    midpoints lie in the segment, the standard deviation of z_all over its thermo rows, the share
-    of those rows with z_all > 3.5, a high-z configuration as repose_stages.py counts them). How a long stage's flow and its
-    intermittent signatures change along it (docs/results.md's 25 tau tables)."""
+    """The stage cut into segments of `length` tau from its start, the last one ending with the
+    stage: (start, end, the mean of the windows' mean velocities above z0 whose midpoints lie in
+    the segment (one on a boundary counts in the later), the standard deviation of z_all over the
+    thermo intervals in it, the share of those with z_all > 3.5, a high-z configuration as
+    repose_stages.py counts them). How a long stage's flow and its intermittent signatures
+    change along it (docs/results.md's 25 tau tables)."""
     t, z = r["thermo_t"], r["z_all"]
-    span = (t[-1] - t[0]) * len(t) / (len(t) - 1)  # the stage's length: the last segment may be shorter
+    start, span = stage_clock(t)
+    step = span / len(t)
+    centre, eps = t - 0.5 * step, 1e-6 * step  # eps: a midpoint on a boundary, up to round-off
     out = []
-    for k in range(int(np.ceil((t[-1] - t[0]) / length - 1e-9))):
-        a, b = t[0] + k * length, t[0] + (k + 1) * length
-        u = r["u_windows"][(r["t_windows"] >= a) & (r["t_windows"] < b)]
-        zz = z[(t >= a) & (t < b)]
+    for k in range(int(np.ceil(span / length - 1e-9))):
+        a, b = start + k * length, start + (k + 1) * length
+        u = r["u_windows"][(r["t_windows"] >= a - eps) & (r["t_windows"] < b - eps)]
+        zz = z[(centre >= a) & (centre < b)]
         out.append((k * length, min((k + 1) * length, span), u.mean() if len(u) else np.nan, zz.std(), (zz > 3.5).mean()))
     return out
 

@@ -41,6 +41,9 @@ set_tests_properties(test_period PROPERTIES LABELS analysis)
 # The Bagnold fit, mu(I) and the momentum balance of sweep stages from synthetic closed-form profiles.
 add_test(NAME test_rheology COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_rheology.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_rheology PROPERTIES LABELS analysis)
+# A flow across a chain of holds, each on its own clock, put on one clock and cut into segments.
+add_test(NAME test_history COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_history.sh ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(test_history PROPERTIES LABELS analysis)
 # The size comparison table (KE, z, the oscillation's period and amplitude, tau_c) against known signals.
 add_test(NAME test_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_compare.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_compare PROPERTIES LABELS analysis)

@@ -55,7 +55,7 @@ for k, (theta, outcome, u0, c, change) in enumerate(stages):
     with h5py.File(f"{tmp}/s.h5.stage_{k}.h5", "w") as f:
         g = f.create_group(f"sweep/stage_{k}")
         g.attrs["theta"], g.attrs["outcome"] = theta, outcome
-        g["thermo/time"] = t0 + 0.1 * np.arange(windows * rows_per_window)
+        g["thermo/time"] = t0 + 0.1 * (1 + np.arange(windows * rows_per_window))  # at each interval's end
         if k == 0:  # z alternating about 3 by seg_z[s] in segment s of 6 tau: std seg_z[s] exactly
             rows_z = np.arange(windows * rows_per_window)
             g["thermo/z_all"] = 3.0 + np.repeat(seg_z, 60) * (-1.0) ** rows_z
@@ -131,12 +131,12 @@ for k, theta in enumerate(descent_thetas):
     th = np.radians(theta)
     t = clock + 0.1 * (1 + np.arange(windows * rows_per_w))
     span = 0.1 * len(t)
-    mid = t[0] + (np.arange(windows) + 0.5) * span / windows  # the script's window times
+    mid = clock + (np.arange(windows) + 0.5) * span / windows  # the windows' midpoints
     us = []
     for w in range(windows):
-        u = rk4(u, theta, mid[w] - (t[0] if w == 0 else mid[w - 1]))
+        u = rk4(u, theta, mid[w] - (clock if w == 0 else mid[w - 1]))
         us.append(u)
-    u = rk4(u, theta, t[0] + span - mid[-1])
+    u = rk4(u, theta, clock + span - mid[-1])
     ends.append(u)
     clock += span
     I = 0.05

@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""A flow's history across a chain of holds: each hold one `repose sweep` stage that started from
+the end state of the one before, read as one stage on one clock.
+
+A long hold is run in pieces (a stage file each, docs/results.md "Flows brought down from
+above"), and each piece's clock starts again at 0. This script puts the pieces end to end: every
+stage starts where the one before ended (a stage's length is its thermo rows' span). Along the
+chain it gives what `repose_rheology.py --segments` gives along one stage: the mean velocity
+above z_0 of the windows whose midpoints fall in each segment, the standard deviation of z over
+its thermo rows and their share above 3.5. Segments run across the stage boundaries, so a table
+of one flow needs no pieces "left over from a hold".
+
+Usage: repose_history.py --flow LABEL STAGE.h5 [STAGE.h5 ...] [--flow LABEL ...]
+       [--segments TAU] [--out DIR] [--stem NAME]
+Each --flow is one flow, its stage files in the order they ran. Writes DIR/NAME.txt (one row per
+segment: label, start, end, mean velocity, std of z, share of z > 3.5) and DIR/NAME.png (each
+window's mean velocity against time, and z's spread per segment), both atomically."""
+import argparse
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from repose_rheology import segments, stage_clock, stages_of  # noqa: E402
+
+
+def chain(rows):
+    """The stages' windows and thermo rows end to end, in the order given, on a clock that
+    starts at 0 with the first stage: a dict with the keys that segments() reads, plus the stage
+    boundaries and angles."""
+    missing = [r["theta"] for r in rows if "z_all" not in r or "t_windows" not in r]
+    if missing:
+        raise ValueError(f"a stage at {missing[0]:.3f} deg has no thermo z_all or fewer than 3 windows")
+    out = dict(thermo_t=[], z_all=[], t_windows=[], u_windows=[], bounds=[0.0], thetas=[])
+    for r in rows:
+        start, span = stage_clock(r["thermo_t"])
+        shift = out["bounds"][-1] - start
+        for key in ("thermo_t", "t_windows"):
+            out[key].append(r[key] + shift)
+        out["z_all"].append(r["z_all"])
+        out["u_windows"].append(r["u_windows"])
+        out["bounds"].append(out["bounds"][-1] + span)
+        out["thetas"].append(r["theta"])
+    for key in ("thermo_t", "z_all", "t_windows", "u_windows"):
+        out[key] = np.concatenate(out[key])
+    return out
+
+
+def report(flows, length):
+    lines = [f"# segments of {length:g} tau along each chain of holds: label start end u_mean_above_z0 z_std z_above_3.5"]
+    for label, c in flows:
+        lines.append(f"# {label}: {len(c['thetas'])} stages at {sorted(set(c['thetas']))} deg, "
+                     f"{c['bounds'][-1]:.1f} tau; first / last window {c['u_windows'][0]:.3f} / {c['u_windows'][-1]:.3f}")
+        for a, b, u, zs, hi in segments(c, length):
+            lines.append(f"{label} {a:.1f} {b:.1f} {u:.3f} {zs:.2f} {hi:.3f}")
+    return "\n".join(lines) + "\n"
+
+
+def figure(flows, length, plt):
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for label, c in flows:
+        line, = top.plot(c["t_windows"], c["u_windows"], ".-", ms=3, lw=0.8, label=label)
+        seg = np.array(segments(c, length))
+        bottom.step(np.append(seg[:, 0], seg[-1, 1]), np.append(seg[:, 3], seg[-1, 3]), where="post",
+                    color=line.get_color())
+        for b in c["bounds"][1:-1]:
+            top.axvline(b, color=line.get_color(), lw=0.4, ls=":")
+    top.set_ylabel("mean velocity above $z_0$ ($\\sqrt{gd}$)")
+    top.legend(fontsize=8)
+    bottom.set_ylabel(f"std of z ({length:g} $\\tau$ segments)")
+    bottom.set_xlabel("time since the chain's start ($\\tau$)")
+    fig.tight_layout()
+    return fig
+
+
+def write_atomically(path, write):
+    tmp = path + ".tmp"
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--flow", nargs="+", action="append", required=True, metavar=("LABEL", "STAGE.h5"),
+                    help="a label, then the flow's stage files in the order they ran")
+    ap.add_argument("--segments", type=float, default=25.0, metavar="TAU")
+    ap.add_argument("--out", default=".")
+    ap.add_argument("--stem", default="history")
+    a = ap.parse_args()
+    if not a.segments > 0:
+        sys.exit(f"repose_history: --segments {a.segments:g}: the segment length must be a positive time in tau")
+    if any(len(f) < 2 for f in a.flow):
+        sys.exit("repose_history: each --flow needs a label and at least one stage file")
+    try:
+        flows = [(f[0], chain([r for path in f[1:] for r in stages_of([path])])) for f in a.flow]
+    except ValueError as e:
+        sys.exit(f"repose_history: {e}")
+    text = report(flows, a.segments)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig = figure(flows, a.segments, plt)
+    os.makedirs(a.out, exist_ok=True)
+    base = os.path.join(a.out, a.stem)
+    write_atomically(base + ".png", lambda p: fig.savefig(p, dpi=120, format="png"))
+    write_atomically(base + ".txt", lambda p: open(p, "w").write(text))
+    sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()

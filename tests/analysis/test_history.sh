@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# scripts/repose_history.py against holds made with h5py: one flow in three stage files (16, 16
+# and 10 tau, each on its own clock from 0, as a chain of holds writes them) whose windows' mean
+# velocity grows linearly in the chain's time, u = 0.4 + 0.01 t, and whose z alternates about 3
+# with a spread that steps every 6 tau of the chain (0.1, 0.2, ... 0.7), so that segments straddle
+# the stage boundaries at 16 and 32 tau.
+# The chain must put every window at its time since the chain's start, give each 6 tau segment
+# the mean of the closed-form velocities of the windows whose midpoints it holds, z's spread and
+# its share above 3.5 exactly, and end the last segment with the chain; one stage alone must
+# give what repose_rheology.segments gives; the report and figure must be written, a segment
+# length that is not positive and a stage without z refused, with nothing written.
+#   test_history.sh SCRIPT_DIR
+set -euo pipefail
+scripts=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+/usr/bin/python3 - "$tmp" "$scripts" <<'PY'
+import sys, h5py, numpy as np
+tmp, scripts = sys.argv[1], sys.argv[2]
+sys.path.insert(0, scripts)
+import repose_history as rh, repose_rheology as rr
+
+z = np.arange(-2.5, 40.0, 1.0)
+inside = (z > 0) & (z < 30.0)
+phi = np.where(inside, 0.58, 0.0)
+szz = np.where(inside, 6 / np.pi * 0.58 * (30.0 - z), 0.0)
+u_of = lambda t: 0.4 + 0.01 * t
+spread_of = lambda t: 0.1 * (np.floor(t / 6.0 + 1e-9) + 1)  # the chain's z spread at time t
+
+def write(path, start, windows, with_z=True):
+    """A stage of `windows` windows of 2 tau (thermo rows every 0.1 tau) that starts at `start`
+    on the chain's clock and at 0 on its own; returns its window midpoints on the chain's clock."""
+    rows = 20 * windows
+    mids = start + 2.0 * (np.arange(windows) + 0.5)
+    with h5py.File(path, "w") as f:
+        g = f.create_group("sweep/stage_0")
+        g.attrs["theta"], g.attrs["outcome"] = 20.5, "window limit"
+        g["thermo/time"] = 0.1 * (1 + np.arange(rows))
+        if with_z:
+            t_chain = start + 0.1 * (0.5 + np.arange(rows))
+            g["thermo/z_all"] = 3.0 + spread_of(t_chain) * (-1.0) ** np.arange(rows)
+        def put(p, n, u):
+            p["z"], p["packing_fraction"], p["samples"] = z, phi, np.array([float(n)])
+            vel = np.zeros((len(z), 3)); vel[:, 0] = np.where(inside, u, 0.0); p["velocity"] = vel
+            s = np.zeros((len(z), 3, 3)); s[:, 2, 2] = szz; s[:, 0, 2] = s[:, 2, 0] = -0.37 * szz
+            p["stress"], p["stress_kinetic"] = s, np.zeros_like(s)
+            p["inertial_number"], p["mu"] = np.where(inside, 0.02, 0.0), np.where(inside, 0.37, 0.0)
+        for w in range(windows):  # cumulative, as the sweep writes them
+            put(g.create_group(f"windows/w_{w}/analysis/profiles"), 20 * (w + 1), u_of(mids[:w + 1]).mean())
+        put(g.create_group("analysis/profiles"), 20 * windows, u_of(mids).mean())
+    return mids
+
+lengths = [8, 8, 5]
+starts = np.concatenate([[0.0], 2.0 * np.cumsum(lengths)[:-1]])
+paths = [f"{tmp}/hold_{k}.h5.stage_0.h5" for k in range(3)]
+mids = np.concatenate([write(p, s, n) for p, s, n in zip(paths, starts, lengths)])
+c = rh.chain([r for p in paths for r in rr.stages_of([p])])
+assert np.allclose(c["bounds"], [0, 16, 32, 42], rtol=0, atol=1e-9), c["bounds"]
+assert np.max(np.abs(c["t_windows"] - mids)) < 1e-9, (c["t_windows"], mids)
+assert np.max(np.abs(c["u_windows"] - u_of(mids))) < 1e-12, c["u_windows"] - u_of(mids)
+segs = rh.segments(c, 6.0)
+assert len(segs) == 7 and abs(segs[-1][1] - 42.0) < 1e-9, segs
+for k, (a, b, u, zs, hi) in enumerate(segs):
+    held = (mids >= a) & (mids < b)
+    assert abs(a - 6.0 * k) < 1e-9 and abs(u - u_of(mids[held]).mean()) < 1e-12, (k, a, u)
+    assert abs(zs - 0.1 * (k + 1)) < 1e-9 and hi == (0.5 if k >= 5 else 0.0), (k, zs, hi)
+print("chain: window times, velocities and 6 tau segments across two stage boundaries exact;",
+      "segment velocities", [round(s[2], 4) for s in segs])
+one = rr.stages_of([paths[0]])
+assert rh.segments(rh.chain(one), 5.0) == rr.segments(one[0], 5.0)
+write(f"{tmp}/no_z.h5", 0.0, 4, with_z=False)
+PY
+out=$tmp/out
+/usr/bin/python3 "$scripts/repose_history.py" --flow "chain" "$tmp"/hold_{0,1,2}.h5.stage_0.h5 \
+  --flow "first alone" "$tmp/hold_0.h5.stage_0.h5" --segments 6 --out "$out" > /dev/null
+test -s "$out/history.png" && test "$(grep -c '^chain ' "$out/history.txt")" = 7
+grep -q '^chain 36.0 42.0 [0-9.]* 0.70 0.500$' "$out/history.txt"
+test "$(grep -c '^first alone ' "$out/history.txt")" = 3
+grep -q '^# chain: 3 stages at \[20.5\] deg, 42.0 tau; first / last window 0.410 / 0.810$' "$out/history.txt"
+refused() {  # refused: exits non-zero with the message, and writes nothing
+  local msg=$1; shift
+  if /usr/bin/python3 "$scripts/repose_history.py" "$@" --out "$tmp/none" 2> "$tmp/err"; then
+    echo "accepted: $*"; exit 1
+  fi
+  grep -q "$msg" "$tmp/err" && test ! -e "$tmp/none"
+}
+refused 'segment length must be a positive' --flow x "$tmp/hold_0.h5.stage_0.h5" --segments 0
+refused 'stage at 20.500 deg has no thermo z_all' --flow x "$tmp/hold_0.h5.stage_0.h5" "$tmp/no_z.h5"
+refused 'needs a label and at least one stage file' --flow x
+echo "test_history: passed"
