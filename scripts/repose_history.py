@@ -8,10 +8,12 @@ stage starts where the one before ended (a stage's length is its thermo rows' sp
 chain it gives what `repose_rheology.py --segments` gives along one stage: the mean velocity
 above z_0 of the windows whose midpoints fall in each segment, the standard deviation of z over
 its thermo rows and their share above 3.5. Segments run across the stage boundaries, so a table
-of one flow needs no pieces "left over from a hold".
+of one flow needs no pieces "left over from a hold". With --mode T0 T1 it also fits the pile's
+elastic mode (repose_mode.py) to z over [T0, T1) of each chain: a record longer than any one hold
+resolves a longer coherence time tau_mode (a record of length D resolves up to D / (4 pi)).
 
 Usage: repose_history.py --flow LABEL STAGE.h5 [STAGE.h5 ...] [--flow LABEL ...]
-       [--segments TAU] [--out DIR] [--stem NAME]
+       [--segments TAU] [--mode T0 T1] [--out DIR] [--stem NAME]
 Each --flow is one flow, its stage files in the order they ran. Writes DIR/NAME.txt (one row per
 segment: label, start, end, mean velocity, std of z, share of z > 3.5) and DIR/NAME.png (each
 window's mean velocity against time, and z's spread per segment), both atomically."""
@@ -22,6 +24,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from repose_mode import fit_mode  # noqa: E402
 from repose_rheology import segments, stage_clock, stages_of  # noqa: E402
 
 
@@ -47,11 +50,30 @@ def chain(rows):
     return out
 
 
-def report(flows, length):
+def mode_over(c, t0, t1):
+    """The elastic mode fitted to the chain's z over the thermo intervals centred in [t0, t1)."""
+    t = c["thermo_t"]
+    centre = t - 0.5 * (t[1] - t[0])
+    held = (centre >= t0) & (centre < t1)
+    return fit_mode(t[held], c["z_all"][held])
+
+
+def mode_line(label, c, t0, t1):
+    f = mode_over(c, t0, t1)
+    head = f"# {label}: elastic mode over {t0:g} to {t1:g} tau: "
+    if f is None:
+        return head + "no fit (under 20 periods, or no ringing mode)"
+    tau = f"{f['tau']:.2f} +- {f['tau_err']:.2f}" if f["resolved"] else f"> {f['tau']:.2f} (unresolved)"
+    return head + f"tau_mode {tau}, Q {f['q']:.1f}, period {f['period']:.3f}, {f['cycles']:.0f} cycles"
+
+
+def report(flows, length, mode=None):
     lines = [f"# segments of {length:g} tau along each chain of holds: label start end u_mean_above_z0 z_std z_above_3.5"]
     for label, c in flows:
         lines.append(f"# {label}: {len(c['thetas'])} stages at {sorted(set(c['thetas']))} deg, "
                      f"{c['bounds'][-1]:.1f} tau; first / last window {c['u_windows'][0]:.3f} / {c['u_windows'][-1]:.3f}")
+        if mode:
+            lines.append(mode_line(label, c, *mode))
         for a, b, u, zs, hi in segments(c, length):
             lines.append(f"{label} {a:.1f} {b:.1f} {u:.3f} {zs:.2f} {hi:.3f}")
     return "\n".join(lines) + "\n"
@@ -85,18 +107,22 @@ def main():
     ap.add_argument("--flow", nargs="+", action="append", required=True, metavar=("LABEL", "STAGE.h5"),
                     help="a label, then the flow's stage files in the order they ran")
     ap.add_argument("--segments", type=float, default=25.0, metavar="TAU")
+    ap.add_argument("--mode", nargs=2, type=float, metavar=("T0", "T1"),
+                    help="also fit the elastic mode to z over [T0, T1) of each chain's clock")
     ap.add_argument("--out", default=".")
     ap.add_argument("--stem", default="history")
     a = ap.parse_args()
     if not a.segments > 0:
         sys.exit(f"repose_history: --segments {a.segments:g}: the segment length must be a positive time in tau")
+    if a.mode is not None and not a.mode[1] > a.mode[0]:
+        sys.exit(f"repose_history: --mode {a.mode[0]:g} {a.mode[1]:g}: the interval must end after it starts")
     if any(len(f) < 2 for f in a.flow):
         sys.exit("repose_history: each --flow needs a label and at least one stage file")
     try:
         flows = [(f[0], chain([r for path in f[1:] for r in stages_of([path])])) for f in a.flow]
     except ValueError as e:
         sys.exit(f"repose_history: {e}")
-    text = report(flows, a.segments)
+    text = report(flows, a.segments, a.mode)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -8,17 +8,23 @@
 # the mean of the closed-form velocities of the windows whose midpoints it holds, z's spread and
 # its share above 3.5 exactly, and end the last segment with the chain; one stage alone must
 # give what repose_rheology.segments gives; the report and figure must be written, a segment
-# length that is not positive and a stage without z refused, with nothing written.
+# length that is not positive, an empty --mode interval and a stage without z refused, with
+# nothing written. --mode: z in three stages of 60, 60 and 40 tau that continue one record of a
+# noise-driven damped oscillator (tau_mode 4, period 0.77, oscillator.py's exact sampling) must
+# give the fit of repose_mode.py to that record's rows in the interval, and the fit over the whole
+# chain must find tau_mode within 3 of its errors of 4 (one stage resolves at most
+# 60 / (4 pi) = 4.8 tau).
 #   test_history.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-/usr/bin/python3 - "$tmp" "$scripts" <<'PY'
+/usr/bin/python3 - "$tmp" "$scripts" "$(dirname "$0")" <<'PY'
 import sys, h5py, numpy as np
 tmp, scripts = sys.argv[1], sys.argv[2]
-sys.path.insert(0, scripts)
-import repose_history as rh, repose_rheology as rr
+sys.path[:0] = [scripts, sys.argv[3]]
+import repose_history as rh, repose_rheology as rr, repose_mode as rm
+from oscillator import oscillator
 
 z = np.arange(-2.5, 40.0, 1.0)
 inside = (z > 0) & (z < 30.0)
@@ -27,18 +33,21 @@ szz = np.where(inside, 6 / np.pi * 0.58 * (30.0 - z), 0.0)
 u_of = lambda t: 0.4 + 0.01 * t
 spread_of = lambda t: 0.1 * (np.floor(t / 6.0 + 1e-9) + 1)  # the chain's z spread at time t
 
-def write(path, start, windows, with_z=True):
+def spread_rows(t_chain):  # z alternating about 3 by the chain's spread at each row
+    return 3.0 + spread_of(t_chain) * (-1.0) ** np.arange(len(t_chain))
+
+def write(path, start, windows, z_rows=spread_rows):
     """A stage of `windows` windows of 2 tau (thermo rows every 0.1 tau) that starts at `start`
-    on the chain's clock and at 0 on its own; returns its window midpoints on the chain's clock."""
+    on the chain's clock and at 0 on its own, its z the rows z_rows gives at the rows' centres
+    on the chain's clock (None: no z); returns its window midpoints on the chain's clock."""
     rows = 20 * windows
     mids = start + 2.0 * (np.arange(windows) + 0.5)
     with h5py.File(path, "w") as f:
         g = f.create_group("sweep/stage_0")
         g.attrs["theta"], g.attrs["outcome"] = 20.5, "window limit"
         g["thermo/time"] = 0.1 * (1 + np.arange(rows))
-        if with_z:
-            t_chain = start + 0.1 * (0.5 + np.arange(rows))
-            g["thermo/z_all"] = 3.0 + spread_of(t_chain) * (-1.0) ** np.arange(rows)
+        if z_rows is not None:
+            g["thermo/z_all"] = z_rows(start + 0.1 * (0.5 + np.arange(rows)))
         def put(p, n, u):
             p["z"], p["packing_fraction"], p["samples"] = z, phi, np.array([float(n)])
             vel = np.zeros((len(z), 3)); vel[:, 0] = np.where(inside, u, 0.0); p["velocity"] = vel
@@ -68,7 +77,21 @@ print("chain: window times, velocities and 6 tau segments across two stage bound
       "segment velocities", [round(s[2], 4) for s in segs])
 one = rr.stages_of([paths[0]])
 assert rh.segments(rh.chain(one), 5.0) == rr.segments(one[0], 5.0)
-write(f"{tmp}/no_z.h5", 0.0, 4, with_z=False)
+write(f"{tmp}/no_z.h5", 0.0, 4, z_rows=None)
+
+record = 3.0 + 0.05 * oscillator(2 / 4.0, 8.2, 0.1, 1600, np.random.default_rng(7), noise=0.0)
+rows_of = lambda t_chain: record[np.rint(t_chain / 0.1 - 0.5).astype(int)]
+osc = [f"{tmp}/osc_{k}.h5.stage_0.h5" for k in range(3)]
+for p, s, n in zip(osc, [0.0, 60.0, 120.0], [30, 30, 20]):
+    write(p, s, n, rows_of)
+c = rh.chain([r for p in osc for r in rr.stages_of([p])])
+t_all = 0.1 * (1 + np.arange(1600))
+for t0, t1 in [(0.0, 160.0), (50.0, 130.0)]:
+    held = (t_all - 0.05 >= t0) & (t_all - 0.05 < t1)
+    assert rh.mode_over(c, t0, t1) == rm.fit_mode(t_all[held], record[held]), (t0, t1)
+whole = rh.mode_over(c, 0.0, 160.0)
+assert whole["resolved"] and abs(whole["tau"] - 4.0) < 3 * whole["tau_err"], whole
+print(f"--mode: tau_mode {whole['tau']:.2f} +- {whole['tau_err']:.2f} over the 160 tau chain (true 4)")
 PY
 out=$tmp/out
 /usr/bin/python3 "$scripts/repose_history.py" --flow "chain" "$tmp"/hold_{0,1,2}.h5.stage_0.h5 \
@@ -87,4 +110,8 @@ refused() {  # refused: exits non-zero with the message, and writes nothing
 refused 'segment length must be a positive' --flow x "$tmp/hold_0.h5.stage_0.h5" --segments 0
 refused 'stage at 20.500 deg has no thermo z_all' --flow x "$tmp/hold_0.h5.stage_0.h5" "$tmp/no_z.h5"
 refused 'needs a label and at least one stage file' --flow x
+refused 'interval must end after it starts' --flow x "$tmp/hold_0.h5.stage_0.h5" --mode 10 10
+/usr/bin/python3 "$scripts/repose_history.py" --flow osc "$tmp"/osc_{0,1,2}.h5.stage_0.h5 --mode 0 160 \
+  --out "$tmp/osc" > /dev/null
+grep -qE '^# osc: elastic mode over 0 to 160 tau: tau_mode [0-9.]+ \+- [0-9.]+, Q [0-9.]+, period 0.7' "$tmp/osc/history.txt"
 echo "test_history: passed"

@@ -11,26 +11,13 @@
 # A record shorter than 20 periods gives no fit.
 #   test_mode.sh SCRIPT_DIR
 set -euo pipefail
-/usr/bin/python3 - "$1" <<'PY'
+/usr/bin/python3 - "$1" "$(dirname "$0")" <<'PY'
 import sys
 import numpy as np
-from scipy.linalg import expm
 sys.path.insert(0, sys.argv[1])
+sys.path.insert(0, sys.argv[2])
 from repose_mode import fit_mode
-
-
-def oscillator(g, w0, dt, n, rng, noise=0.3):
-    a = np.array([[0.0, 1.0], [-w0 * w0, -g]])
-    q = np.array([[0.0, 0.0], [0.0, 1.0]])
-    f = expm(np.block([[-a, q], [np.zeros((2, 2)), a.T]]) * dt)
-    step = f[2:, 2:].T
-    chol = np.linalg.cholesky(step @ f[:2, 2:])
-    x, out = np.zeros(2), np.empty(n)
-    for k in range(-300, n):  # 30 tau of burn-in: the start is forgotten
-        x = step @ x + chol @ rng.standard_normal(2)
-        if k >= 0:
-            out[k] = x[0]
-    return out + noise * out.std() * rng.standard_normal(n)
+from oscillator import oscillator
 
 
 rng = np.random.default_rng(2026)
