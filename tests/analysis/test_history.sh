@@ -13,7 +13,11 @@
 # noise-driven damped oscillator (tau_mode 4, period 0.77, oscillator.py's exact sampling) must
 # give the fit of repose_mode.py to that record's rows in the interval, and the fit over the whole
 # chain must find tau_mode within 3 of its errors of 4 (one stage resolves at most
-# 60 / (4 pi) = 4.8 tau).
+# 60 / (4 pi) = 4.8 tau). --mode-every: a chain of six 100 tau pieces, each with its own
+# velocity u and its own oscillator record with tau_mode = 2 u^-2, must give each piece's u
+# exactly and the power law within 3 of its errors of A = 2, p = -2; the power law through exact
+# points must be exact; a shorter last piece is left out; a piece length that is not positive
+# is refused.
 #   test_history.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
@@ -36,10 +40,11 @@ spread_of = lambda t: 0.1 * (np.floor(t / 6.0 + 1e-9) + 1)  # the chain's z spre
 def spread_rows(t_chain):  # z alternating about 3 by the chain's spread at each row
     return 3.0 + spread_of(t_chain) * (-1.0) ** np.arange(len(t_chain))
 
-def write(path, start, windows, z_rows=spread_rows):
+def write(path, start, windows, z_rows=spread_rows, u_of=u_of):
     """A stage of `windows` windows of 2 tau (thermo rows every 0.1 tau) that starts at `start`
     on the chain's clock and at 0 on its own, its z the rows z_rows gives at the rows' centres
-    on the chain's clock (None: no z); returns its window midpoints on the chain's clock."""
+    on the chain's clock (None: no z), its windows' velocity u_of at their midpoints there;
+    returns its window midpoints on the chain's clock."""
     rows = 20 * windows
     mids = start + 2.0 * (np.arange(windows) + 0.5)
     with h5py.File(path, "w") as f:
@@ -92,6 +97,28 @@ for t0, t1 in [(0.0, 160.0), (50.0, 130.0)]:
 whole = rh.mode_over(c, 0.0, 160.0)
 assert whole["resolved"] and abs(whole["tau"] - 4.0) < 3 * whole["tau_err"], whole
 print(f"--mode: tau_mode {whole['tau']:.2f} +- {whole['tau_err']:.2f} over the 160 tau chain (true 4)")
+
+# --mode-every: six pieces of 100 tau in three stages of 200 tau, the windows' velocity u_k in
+# piece k, z an oscillator record of its own in each piece with tau_mode = 2 u_k^-2: the pieces'
+# u exact, and the power law fitted to their modes within 3 of its errors of A = 2, p = -2.
+a, b = rh.power_law([(u, 2.0 * u ** -2.0, 0.1) for u in (0.5, 1.0, 2.0)])[:2]
+assert abs(a - 2.0) < 1e-12 and abs(b + 2.0) < 1e-12, (a, b)  # exact points: the closed form
+speeds = np.array([0.8, 1.0, 1.2, 1.4, 1.7, 2.0])
+rng = np.random.default_rng(11)
+pieces_z = np.concatenate([3.0 + 0.05 * oscillator(u ** 2.0, 8.2, 0.1, 1000, rng, noise=0.0) for u in speeds])  # g = 2 / tau
+piece_u = lambda t: speeds[np.minimum((np.asarray(t) // 100).astype(int), 5)]
+pw = [f"{tmp}/pw_{k}.h5.stage_0.h5" for k in range(3)]
+for k, p in enumerate(pw):
+    write(p, 200.0 * k, 100, lambda t: pieces_z[np.rint(t / 0.1 - 0.5).astype(int)], piece_u)
+c = rh.chain([r for p in pw for r in rr.stages_of([p])])
+pieces = rh.mode_pieces(c, 100.0)
+assert [round(q[0]) for q in pieces] == [0, 100, 200, 300, 400, 500], pieces
+assert np.max(np.abs(np.array([q[2] for q in pieces]) - speeds)) < 1e-12
+assert all(q[3]["resolved"] for q in pieces), pieces
+a, b, ea, eb = rh.power_law(rh.resolved_points(pieces))
+assert abs(a - 2.0) < 3 * ea and abs(b + 2.0) < 3 * eb, (a, b, ea, eb)
+assert len(rh.mode_pieces(c, 250.0)) == 2  # 600 tau in pieces of 250: the last 100 tau left out
+print(f"--mode-every: tau_mode = {a:.2f} +- {ea:.2f} u^({b:.2f} +- {eb:.2f}) over six pieces (true 2 u^-2)")
 PY
 out=$tmp/out
 /usr/bin/python3 "$scripts/repose_history.py" --flow "chain" "$tmp"/hold_{0,1,2}.h5.stage_0.h5 \
@@ -113,5 +140,10 @@ refused 'needs a label and at least one stage file' --flow x
 refused 'interval must end after it starts' --flow x "$tmp/hold_0.h5.stage_0.h5" --mode 10 10
 /usr/bin/python3 "$scripts/repose_history.py" --flow osc "$tmp"/osc_{0,1,2}.h5.stage_0.h5 --mode 0 160 \
   --out "$tmp/osc" > /dev/null
+/usr/bin/python3 "$scripts/repose_history.py" --flow pw "$tmp"/pw_{0,1,2}.h5.stage_0.h5 --mode-every 100 \
+  --out "$tmp/pw" > /dev/null
+test -s "$tmp/pw/history_mode.png" && test "$(grep -c '^mode pw ' "$tmp/pw/history.txt")" = 6
+grep -qE '^# tau_mode = A u\^p over 6 resolved pieces: A = [0-9.]+ \+- [0-9.]+, p = -[0-9.]+' "$tmp/pw/history.txt"
+refused 'piece length must be a positive' --flow x "$tmp/hold_0.h5.stage_0.h5" --mode-every -1
 grep -qE '^# osc: elastic mode over 0 to 160 tau: tau_mode [0-9.]+ \+- [0-9.]+, Q [0-9.]+, period 0.7' "$tmp/osc/history.txt"
 echo "test_history: passed"
