@@ -12,13 +12,16 @@ of one flow needs no pieces "left over from a hold". With --mode T0 T1 it also f
 elastic mode (repose_mode.py) to z over [T0, T1) of each chain: a record longer than any one hold
 resolves a longer coherence time tau_mode (a record of length D resolves up to D / (4 pi)).
 With --mode-every L it fits the mode in each whole piece of L tau of every chain, against the piece's
-mean velocity, and fits tau_mode = A u^p by weighted least squares in the logs over the resolved
-pieces of all the flows given (weights (tau / its error)^2; the errors of A and p scaled up by
-the fit's reduced chi^2 where that exceeds 1): whether the mode's coherence follows the speed
-alone, across angles and histories.
+mean velocity (--tables adds a sweep's stages, from `repose plot`'s tables), and fits
+tau_mode = A u^p by weighted least squares in the logs over the resolved fits of the elastic line
+(its period within 30% of the median of all resolved fits; a slow wander of z gives a line at
+twice the period or more) of all the flows given (weights (tau / its error)^2; the errors of A
+and p scaled up by the fit's reduced chi^2 where that exceeds 1): whether the mode's coherence
+follows the speed alone, across angles and histories.
 
 Usage: repose_history.py --flow LABEL STAGE.h5 [STAGE.h5 ...] [--flow LABEL ...]
-       [--segments TAU] [--mode T0 T1] [--mode-every L] [--out DIR] [--stem NAME]
+       [--segments TAU] [--mode T0 T1] [--mode-every L [--tables LABEL STAGES.txt RHEOLOGY.txt]]
+       [--out DIR] [--stem NAME]
 Each --flow is one flow, its stage files in the order they ran. Writes DIR/NAME.txt (one row per
 segment: label, start, end, mean velocity, std of z, share of z > 3.5) and DIR/NAME.png (each
 window's mean velocity against time, and z's spread per segment), both atomically; with
@@ -74,9 +77,37 @@ def mode_line(label, c, t0, t1):
 
 
 def mode_pieces(c, length):
-    """(start, end, mean velocity, the elastic mode's fit or None) of each whole piece of `length`
-    tau (a shorter last piece would resolve less, and is left out)."""
-    return [(a, b, u, mode_over(c, a, b)) for a, b, u, _, _ in segments(c, length) if b - a > length * (1 - 1e-9)]
+    """(where, mean velocity, the elastic mode's fit or None) of each whole piece of `length` tau
+    (a shorter last piece would resolve less, and is left out)."""
+    return [(f"{a:.1f}-{b:.1f}", u, mode_over(c, a, b)) for a, b, u, _, _ in segments(c, length)
+            if b - a > length * (1 - 1e-9)]
+
+
+def columns(path):
+    """{name: column of strings} of a table whose header is its first line, '# name name ...'."""
+    with open(path) as f:
+        lines = [l.split() for l in f if l.strip()]
+    names = lines[0][1:]
+    rows = [l for l in lines[1:] if l[0] != "#" and len(l) == len(names)]
+    return {n: [r[k] for r in rows] for k, n in enumerate(names)}
+
+
+def stage_entries(stages_txt, rheology_txt):
+    """(theta, mean velocity, mode fit) of each stage of a sweep's STEM_stages.txt (the mode) and
+    STEM_rheology.txt (the velocity: the whole layer's mass-weighted mean, u_surf times
+    u_mean/u_surf, within about 1% of the mean above z_0), joined on theta; an angle listed twice
+    in either is left out."""
+    st, rh = columns(stages_txt), columns(rheology_txt)
+    once = lambda col: {t for t in col if col.count(t) == 1}
+    speed = {t: float(us) * float(ratio) for t, us, ratio in zip(rh["theta"], rh["u_surf"], rh["u_mean/u_surf"])}
+    out = []
+    for k, t in enumerate(st["theta"]):
+        if t in once(st["theta"]) and t in once(rh["theta"]) and st["tau_mode"][k] != "-":
+            num = lambda name: np.nan if st[name][k] == "-" else float(st[name][k])
+            fit = dict(tau=num("tau_mode"), tau_err=num("tau_mode_err"), period=num("mode_period"),
+                       q=num("mode_q"), resolved=st["mode_resolved"][k] == "1")
+            out.append((t, speed[t], fit))
+    return out
 
 
 def power_law(points):
@@ -92,44 +123,61 @@ def power_law(points):
     return a, coef[1], a * np.sqrt(cov[0, 0]), np.sqrt(cov[1, 1])
 
 
-def resolved_points(pieces):
-    return [(u, f["tau"], f["tau_err"]) for _, _, u, f in pieces if f is not None and f["resolved"]]
+def elastic(sets):
+    """Each entry of every (label, entries) set marked: 'law' (resolved, its period within 30% of
+    the median period of all resolved fits: the elastic mode's line, not a slow wander of z),
+    'bound' (the elastic line, unresolved: tau_mode is longer), 'other' (another line) or 'none'
+    (no fit)."""
+    periods = [f["period"] for _, entries in sets for _, _, f in entries if f is not None and f["resolved"]]
+    median = np.median(periods) if periods else np.nan
+    def kind(f):
+        if f is None:
+            return "none"
+        if not abs(f["period"] / median - 1) < 0.3:
+            return "other"
+        return "law" if f["resolved"] else "bound"
+    return [(label, [(w, u, f, kind(f)) for w, u, f in entries]) for label, entries in sets]
 
 
-def mode_report(flows, every):
-    lines, points = [f"# the elastic mode in pieces of {every:g} tau: mode label start end u tau_mode err resolved"], []
-    for label, c in flows:
-        pieces = mode_pieces(c, every)
-        points += resolved_points(pieces)
-        for a, b, u, f in pieces:
-            fit = "none nan 0" if f is None else f"{f['tau']:.3f} {f['tau_err']:.3f} {int(f['resolved'])}"
-            lines.append(f"mode {label} {a:.1f} {b:.1f} {u:.3f} {fit}")
+def law_points(marked):
+    return [(u, f["tau"], f["tau_err"]) for _, entries in marked for _, u, f, k in entries if k == "law"]
+
+
+def mode_report(marked, every):
+    lines = [f"# the elastic mode in pieces of {every:g} tau of each chain and in the sweep tables' stages: "
+             "mode label piece_or_theta u tau_mode err period kind (law: in the power law)"]
+    for label, entries in marked:
+        for w, u, f, k in entries:
+            fit = "none nan nan" if f is None else f"{f['tau']:.3f} {f['tau_err']:.3f} {f['period']:.3f}"
+            lines.append(f"mode {label} {w} {u:.3f} {fit} {k}")
+    points = law_points(marked)
     if len(points) >= 3:
         a, p, ea, ep = power_law(points)
-        lines.append(f"# tau_mode = A u^p over {len(points)} resolved pieces: A = {a:.3f} +- {ea:.3f}, p = {p:.3f} +- {ep:.3f}")
+        lines.append(f"# tau_mode = A u^p over {len(points)} resolved fits of the elastic line: "
+                     f"A = {a:.3f} +- {ea:.3f}, p = {p:.3f} +- {ep:.3f}")
     return "\n".join(lines) + "\n"
 
 
-def mode_figure(flows, every, plt):
+def mode_figure(marked, every, plt):
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    points = []
-    for label, c in flows:
-        pieces = mode_pieces(c, every)
-        points += resolved_points(pieces)
-        ok = [(u, f["tau"], f["tau_err"]) for _, _, u, f in pieces if f is not None and f["resolved"]]
-        bound = [(u, f["tau"]) for _, _, u, f in pieces if f is not None and not f["resolved"]]
-        line = ax.errorbar(*zip(*ok), fmt="o", ms=4, label=label) if ok else ax.plot([], [], "o", label=label)[0]
-        colour = line[0].get_color() if ok else line.get_color()
-        if bound:
-            ax.plot(*zip(*bound), "^", mfc="none", color=colour)
+    for label, entries in marked:
+        law = [(u, f["tau"], f["tau_err"]) for _, u, f, k in entries if k == "law"]
+        colour = ax.errorbar(*zip(*law), fmt="o", ms=4, label=label)[0].get_color() if law else \
+            ax.plot([], [], "o", label=label)[0].get_color()
+        for kind, marker in (("bound", "^"), ("other", "x")):
+            pts = [(u, f["tau"]) for _, u, f, k in entries if k == kind]
+            if pts:
+                ax.plot(*zip(*pts), marker, mfc="none", color=colour)
+    points = law_points(marked)
     if len(points) >= 3:
         a, p, _, _ = power_law(points)
         u = np.geomspace(min(q[0] for q in points), max(q[0] for q in points), 50)
         ax.plot(u, a * u ** p, "k--", lw=0.8, label=f"{a:.2f} u^{p:.2f}")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("mean velocity above $z_0$ ($\\sqrt{gd}$)")
-    ax.set_ylabel(f"tau_mode ($\\tau$), pieces of {every:g} $\\tau$ (open: lower bounds)")
+    ax.set_xlabel("mean velocity ($\\sqrt{gd}$)")
+    ax.set_ylabel("tau_mode ($\\tau$)")
+    ax.set_title(f"pieces of {every:g} $\\tau$ and sweep stages; open: lower bounds, x: another line", fontsize=8)
     ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
@@ -179,6 +227,8 @@ def main():
                     help="also fit the elastic mode to z over [T0, T1) of each chain's clock")
     ap.add_argument("--mode-every", type=float, metavar="L",
                     help="also fit the elastic mode in pieces of L tau, and tau_mode = A u^p over them")
+    ap.add_argument("--tables", nargs=3, action="append", default=[], metavar=("LABEL", "STAGES.txt", "RHEOLOGY.txt"),
+                    help="with --mode-every: also a sweep's stages, from repose plot's STEM_stages.txt and STEM_rheology.txt")
     ap.add_argument("--out", default=".")
     ap.add_argument("--stem", default="history")
     a = ap.parse_args()
@@ -196,7 +246,10 @@ def main():
         sys.exit(f"repose_history: {e}")
     text = report(flows, a.segments, a.mode)
     if a.mode_every:
-        text += mode_report(flows, a.mode_every)
+        sets = [(label, mode_pieces(c, a.mode_every)) for label, c in flows]
+        sets += [(label, stage_entries(st, rh)) for label, st, rh in a.tables]
+        marked = elastic(sets)
+        text += mode_report(marked, a.mode_every)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -205,7 +258,7 @@ def main():
     base = os.path.join(a.out, a.stem)
     write_atomically(base + ".png", lambda p: fig.savefig(p, dpi=120, format="png"))
     if a.mode_every:
-        write_atomically(base + "_mode.png", lambda p: mode_figure(flows, a.mode_every, plt).savefig(p, dpi=120, format="png"))
+        write_atomically(base + "_mode.png", lambda p: mode_figure(marked, a.mode_every, plt).savefig(p, dpi=120, format="png"))
     write_atomically(base + ".txt", lambda p: open(p, "w").write(text))
     sys.stdout.write(text)
 

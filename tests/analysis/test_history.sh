@@ -17,7 +17,9 @@
 # velocity u and its own oscillator record with tau_mode = 2 u^-2, must give each piece's u
 # exactly and the power law within 3 of its errors of A = 2, p = -2; the power law through exact
 # points must be exact; a shorter last piece is left out; a piece length that is not positive
-# is refused.
+# is refused. --tables: a sweep's stages from `repose plot`'s STEM_stages.txt and
+# STEM_rheology.txt joined on theta with u = u_surf (u_mean/u_surf); a fit at twice the median
+# period (a wander of z) and an unresolved one kept out of the law, an angle listed twice left out.
 #   test_history.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
@@ -112,13 +114,37 @@ for k, p in enumerate(pw):
     write(p, 200.0 * k, 100, lambda t: pieces_z[np.rint(t / 0.1 - 0.5).astype(int)], piece_u)
 c = rh.chain([r for p in pw for r in rr.stages_of([p])])
 pieces = rh.mode_pieces(c, 100.0)
-assert [round(q[0]) for q in pieces] == [0, 100, 200, 300, 400, 500], pieces
-assert np.max(np.abs(np.array([q[2] for q in pieces]) - speeds)) < 1e-12
-assert all(q[3]["resolved"] for q in pieces), pieces
-a, b, ea, eb = rh.power_law(rh.resolved_points(pieces))
+assert [q[0] for q in pieces] == [f"{100 * k:.1f}-{100 * (k + 1):.1f}" for k in range(6)], pieces
+assert np.max(np.abs(np.array([q[1] for q in pieces]) - speeds)) < 1e-12
+marked = rh.elastic([("pw", pieces)])
+assert [e[3] for e in marked[0][1]] == ["law"] * 6, marked
+a, b, ea, eb = rh.power_law(rh.law_points(marked))
 assert abs(a - 2.0) < 3 * ea and abs(b + 2.0) < 3 * eb, (a, b, ea, eb)
 assert len(rh.mode_pieces(c, 250.0)) == 2  # 600 tau in pieces of 250: the last 100 tau left out
 print(f"--mode-every: tau_mode = {a:.2f} +- {ea:.2f} u^({b:.2f} +- {eb:.2f}) over six pieces (true 2 u^-2)")
+
+# --tables: a sweep's stages from `repose plot`'s two tables, joined on theta, u = u_surf times
+# u_mean/u_surf: 21.0 and 20.5 deg on the law, 20.0 unresolved (a bound), 21.5 a line at twice
+# the period (another line, a wander of z), 19.5 listed twice in the rheology (left out), 22.0
+# without a mode fit.
+with open(f"{tmp}/s_stages.txt", "w") as f:
+    f.write("# theta z_mean tau_mode tau_mode_err mode_period mode_q mode_resolved\n")
+    for theta, tau, err, period, res in [("22.000", "-", "-", "-", "-"), ("21.500", "1.5", "0.2", "1.6", "1"),
+                                         ("21.000", f"{2.0 / 1.5 ** 2:.6f}", "0.05", "0.70", "1"),
+                                         ("20.500", f"{2.0 / 1.2 ** 2:.6f}", "0.1", "0.72", "1"),
+                                         ("20.000", "4.0", "-", "0.75", "0"), ("19.500", "3.0", "0.5", "0.74", "1")]:
+        f.write(f"{theta} 2.9 {tau} {err} {period} 9.0 {res}\n")
+with open(f"{tmp}/s_rheology.txt", "w") as f:
+    f.write("# stage theta outcome u_surf u_mean/u_surf\n")
+    for k, (theta, u) in enumerate([("22.000", 2.0), ("21.500", 1.8), ("21.000", 1.5), ("20.500", 1.2),
+                                    ("20.000", 0.5), ("19.500", 0.4), ("19.500", 0.3)]):
+        f.write(f"{k} {theta} steady {2 * u:.6f} 0.5\n")
+    f.write("# mu(I) = mu_s + b I: a comment line after the table\n")
+entries = rh.stage_entries(f"{tmp}/s_stages.txt", f"{tmp}/s_rheology.txt")
+assert [(e[0], round(e[1], 9)) for e in entries] == [("21.500", 1.8), ("21.000", 1.5), ("20.500", 1.2), ("20.000", 0.5)], entries
+kinds = {e[0]: e[3] for e in rh.elastic([("pw", pieces), ("tab", entries)])[1][1]}
+assert kinds == {"21.500": "other", "21.000": "law", "20.500": "law", "20.000": "bound"}, kinds
+print("--tables: stages joined on theta, the wander and the unresolved stage kept out of the law")
 PY
 out=$tmp/out
 /usr/bin/python3 "$scripts/repose_history.py" --flow "chain" "$tmp"/hold_{0,1,2}.h5.stage_0.h5 \
@@ -142,8 +168,12 @@ refused 'interval must end after it starts' --flow x "$tmp/hold_0.h5.stage_0.h5"
   --out "$tmp/osc" > /dev/null
 /usr/bin/python3 "$scripts/repose_history.py" --flow pw "$tmp"/pw_{0,1,2}.h5.stage_0.h5 --mode-every 100 \
   --out "$tmp/pw" > /dev/null
-test -s "$tmp/pw/history_mode.png" && test "$(grep -c '^mode pw ' "$tmp/pw/history.txt")" = 6
-grep -qE '^# tau_mode = A u\^p over 6 resolved pieces: A = [0-9.]+ \+- [0-9.]+, p = -[0-9.]+' "$tmp/pw/history.txt"
+test -s "$tmp/pw/history_mode.png" && test "$(grep -c '^mode pw .* law$' "$tmp/pw/history.txt")" = 6
+grep -qE '^# tau_mode = A u\^p over 6 resolved fits of the elastic line: A = [0-9.]+ \+- [0-9.]+, p = -[0-9.]+' "$tmp/pw/history.txt"
+/usr/bin/python3 "$scripts/repose_history.py" --flow pw "$tmp"/pw_{0,1,2}.h5.stage_0.h5 --mode-every 100 \
+  --tables tab "$tmp/s_stages.txt" "$tmp/s_rheology.txt" --out "$tmp/pwt" > /dev/null
+grep -q '^mode tab 21.500 1.800 1.500 0.200 1.600 other$' "$tmp/pwt/history.txt"
+grep -q '^# tau_mode = A u^p over 8 resolved fits of the elastic line' "$tmp/pwt/history.txt"
 refused 'piece length must be a positive' --flow x "$tmp/hold_0.h5.stage_0.h5" --mode-every -1
 grep -qE '^# osc: elastic mode over 0 to 160 tau: tau_mode [0-9.]+ \+- [0-9.]+, Q [0-9.]+, period 0.7' "$tmp/osc/history.txt"
 echo "test_history: passed"
