@@ -111,7 +111,8 @@ def stage_entries(stages_txt, rheology_txt):
 
 
 def power_law(points):
-    """(A, p, err A, err p) of tau = A u^p through (u, tau, tau_err) points, in the logs."""
+    """(A, p, err A, err p, reduced chi^2) of tau = A u^p through (u, tau, tau_err) points, in
+    the logs."""
     u, tau, err = (np.array(v, float) for v in zip(*points))
     x, y, w = np.log(u), np.log(tau), (tau / err) ** 2
     design = np.column_stack([np.ones_like(x), x])
@@ -120,7 +121,7 @@ def power_law(points):
     chi2 = np.sum(w * (y - design @ coef) ** 2) / max(len(x) - 2, 1)
     cov *= max(chi2, 1.0)
     a = np.exp(coef[0])
-    return a, coef[1], a * np.sqrt(cov[0, 0]), np.sqrt(cov[1, 1])
+    return a, coef[1], a * np.sqrt(cov[0, 0]), np.sqrt(cov[1, 1]), chi2
 
 
 def elastic(sets):
@@ -152,9 +153,9 @@ def mode_report(marked, every):
             lines.append(f"mode {label} {w} {u:.3f} {fit} {k}")
     points = law_points(marked)
     if len(points) >= 3:
-        a, p, ea, ep = power_law(points)
+        a, p, ea, ep, chi2 = power_law(points)
         lines.append(f"# tau_mode = A u^p over {len(points)} resolved fits of the elastic line: "
-                     f"A = {a:.3f} +- {ea:.3f}, p = {p:.3f} +- {ep:.3f}")
+                     f"A = {a:.3f} +- {ea:.3f}, p = {p:.3f} +- {ep:.3f}, reduced chi^2 {chi2:.2f}")
     return "\n".join(lines) + "\n"
 
 
@@ -170,7 +171,7 @@ def mode_figure(marked, every, plt):
                 ax.plot(*zip(*pts), marker, mfc="none", color=colour)
     points = law_points(marked)
     if len(points) >= 3:
-        a, p, _, _ = power_law(points)
+        a, p = power_law(points)[:2]
         u = np.geomspace(min(q[0] for q in points), max(q[0] for q in points), 50)
         ax.plot(u, a * u ** p, "k--", lw=0.8, label=f"{a:.2f} u^{p:.2f}")
     ax.set_xscale("log")

@@ -103,8 +103,8 @@ print(f"--mode: tau_mode {whole['tau']:.2f} +- {whole['tau_err']:.2f} over the 1
 # --mode-every: six pieces of 100 tau in three stages of 200 tau, the windows' velocity u_k in
 # piece k, z an oscillator record of its own in each piece with tau_mode = 2 u_k^-2: the pieces'
 # u exact, and the power law fitted to their modes within 3 of its errors of A = 2, p = -2.
-a, b = rh.power_law([(u, 2.0 * u ** -2.0, 0.1) for u in (0.5, 1.0, 2.0)])[:2]
-assert abs(a - 2.0) < 1e-12 and abs(b + 2.0) < 1e-12, (a, b)  # exact points: the closed form
+a, b, _, _, chi2 = rh.power_law([(u, 2.0 * u ** -2.0, 0.1) for u in (0.5, 1.0, 2.0)])
+assert abs(a - 2.0) < 1e-12 and abs(b + 2.0) < 1e-12 and chi2 < 1e-20, (a, b, chi2)  # exact points
 speeds = np.array([0.8, 1.0, 1.2, 1.4, 1.7, 2.0])
 rng = np.random.default_rng(11)
 pieces_z = np.concatenate([3.0 + 0.05 * oscillator(u ** 2.0, 8.2, 0.1, 1000, rng, noise=0.0) for u in speeds])  # g = 2 / tau
@@ -118,7 +118,7 @@ assert [q[0] for q in pieces] == [f"{100 * k:.1f}-{100 * (k + 1):.1f}" for k in 
 assert np.max(np.abs(np.array([q[1] for q in pieces]) - speeds)) < 1e-12
 marked = rh.elastic([("pw", pieces)])
 assert [e[3] for e in marked[0][1]] == ["law"] * 6, marked
-a, b, ea, eb = rh.power_law(rh.law_points(marked))
+a, b, ea, eb, chi2 = rh.power_law(rh.law_points(marked))
 assert abs(a - 2.0) < 3 * ea and abs(b + 2.0) < 3 * eb, (a, b, ea, eb)
 assert len(rh.mode_pieces(c, 250.0)) == 2  # 600 tau in pieces of 250: the last 100 tau left out
 print(f"--mode-every: tau_mode = {a:.2f} +- {ea:.2f} u^({b:.2f} +- {eb:.2f}) over six pieces (true 2 u^-2)")
