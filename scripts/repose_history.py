@@ -18,14 +18,21 @@ tau_mode = A u^p by weighted least squares in the logs over the resolved fits of
 twice the period or more) of all the flows given (weights (tau / its error)^2; the errors of A
 and p scaled up by the fit's reduced chi^2 where that exceeds 1): whether the mode's coherence
 follows the speed alone, across angles and histories.
+Each flow's report gives the mean of its windows' velocities from --from T on, with a standard
+error that counts one independent window per statistical inefficiency of that series (1 + 2 sum
+of its positive autocorrelations): whether two flows at one angle differ by more than their
+wandering. With --profiles U0 U1 it also averages the velocity profiles of the windows from T on
+whose mean velocity above z_0 is in [U0, U1), in each flow (error as above), and compares each
+flow's shape (each window's profile over its mean velocity) with the first's bin by bin: whether two flows at one speed have one profile.
 
 Usage: repose_history.py --flow LABEL STAGE.h5 [STAGE.h5 ...] [--flow LABEL ...]
        [--segments TAU] [--mode T0 T1] [--mode-every L [--tables LABEL STAGES.txt RHEOLOGY.txt]]
-       [--out DIR] [--stem NAME]
+       [--from T] [--profiles U0 U1] [--out DIR] [--stem NAME]
 Each --flow is one flow, its stage files in the order they ran. Writes DIR/NAME.txt (one row per
 segment: label, start, end, mean velocity, std of z, share of z > 3.5) and DIR/NAME.png (each
 window's mean velocity against time, and z's spread per segment), both atomically; with
---mode-every also DIR/NAME_mode.png (tau_mode against u, unresolved pieces as lower bounds)."""
+--mode-every also DIR/NAME_mode.png (tau_mode against u, unresolved pieces as lower bounds), with
+--profiles DIR/NAME_profiles.png."""
 import argparse
 import os
 import sys
@@ -40,11 +47,16 @@ from repose_rheology import segments, stage_clock, stages_of  # noqa: E402
 def chain(rows):
     """The stages' windows and thermo rows end to end, in the order given, on a clock that
     starts at 0 with the first stage: a dict with the keys that segments() reads, plus the stage
-    boundaries and angles."""
+    boundaries and angles, each window's velocity profile and the first stage's heights above
+    the base (zeta) and depth h."""
     missing = [r["theta"] for r in rows if "z_all" not in r or "t_windows" not in r]
     if missing:
         raise ValueError(f"a stage at {missing[0]:.3f} deg has no thermo z_all or fewer than 3 windows")
-    out = dict(thermo_t=[], z_all=[], t_windows=[], u_windows=[], bounds=[0.0], thetas=[])
+    bins = {len(r["zeta"]) for r in rows}
+    if len(bins) > 1:
+        raise ValueError(f"the stages have depth profiles of {sorted(bins)} bins: not one pile's chain")
+    out = dict(thermo_t=[], z_all=[], t_windows=[], u_windows=[], u_profiles=[], bounds=[0.0], thetas=[],
+               zeta=rows[0]["zeta"], h=rows[0]["h"])
     for r in rows:
         start, span = stage_clock(r["thermo_t"])
         shift = out["bounds"][-1] - start
@@ -52,9 +64,10 @@ def chain(rows):
             out[key].append(r[key] + shift)
         out["z_all"].append(r["z_all"])
         out["u_windows"].append(r["u_windows"])
+        out["u_profiles"].append(r["u_profiles"])
         out["bounds"].append(out["bounds"][-1] + span)
         out["thetas"].append(r["theta"])
-    for key in ("thermo_t", "z_all", "t_windows", "u_windows"):
+    for key in ("thermo_t", "z_all", "t_windows", "u_windows", "u_profiles"):
         out[key] = np.concatenate(out[key])
     return out
 
@@ -81,6 +94,91 @@ def mode_pieces(c, length):
     (a shorter last piece would resolve less, and is left out)."""
     return [(f"{a:.1f}-{b:.1f}", u, mode_over(c, a, b)) for a, b, u, _, _ in segments(c, length)
             if b - a > length * (1 - 1e-9)]
+
+
+def inefficiency(x):
+    """The statistical inefficiency of a series, 1 + 2 sum of its autocorrelations up to the
+    first that is not positive: how many of its points make one independent one."""
+    d = np.asarray(x, float) - np.mean(x)
+    var = d @ d
+    s = 1.0
+    for k in range(1, len(d) // 2):
+        rho = (d[:-k] @ d[k:]) / var if var > 0 else 0.0
+        if rho <= 0:
+            break
+        s += 2 * rho
+    return s
+
+
+def later(c, t_from):
+    """The windows whose midpoints are at or after t_from on the chain's clock."""
+    return c["t_windows"] >= t_from
+
+
+def mean_line(label, c, t_from):
+    u = c["u_windows"][later(c, t_from)]
+    if len(u) < 2:
+        return f"# {label}: fewer than 2 windows from {t_from:g} tau"
+    s = inefficiency(u)
+    return (f"# {label}: windows from {t_from:g} tau: {len(u)}, mean velocity above z_0 {u.mean():.3f} +- "
+            f"{u.std(ddof=1) * np.sqrt(s / len(u)):.3f} (one independent per {s:.1f} windows), std {u.std(ddof=1):.3f}, "
+            f"range {u.min():.3f} to {u.max():.3f}")
+
+
+def equal_speed(c, lo, hi, t_from):
+    """The windows from t_from whose mean velocity above z_0 is in [lo, hi): a dict of zeta, their
+    mean velocity profile u and its standard error, their mean shape (each window's profile over
+    its mean velocity) and its error, their number and their mean velocity. The errors in each bin
+    count one independent window per statistical inefficiency of the shape in that bin along all
+    windows from t_from, which a slow wander of the speed leaves alone."""
+    keep = later(c, t_from)
+    sel = keep & (c["u_windows"] >= lo) & (c["u_windows"] < hi)
+    n = int(sel.sum())
+    if n < 2:
+        return None
+    shape = c["u_profiles"] / c["u_windows"][:, None]
+    s = np.array([inefficiency(col) if np.all(np.isfinite(col)) else np.nan for col in shape[keep].T])
+    err = lambda x: x.std(0, ddof=1) * np.sqrt(s / n)
+    prof = c["u_profiles"][sel]
+    return dict(zeta=c["zeta"], u=prof.mean(0), err=err(prof), shape=shape[sel].mean(0), shape_err=err(shape[sel]),
+                n=n, mean=c["u_windows"][sel].mean(), inside=(c["zeta"] > 0) & (c["zeta"] < c["h"]))
+
+
+def profile_report(flows, lo, hi, t_from):
+    lines = [f"# the velocity profile at one speed: the windows from {t_from:g} tau with mean velocity above z_0 in "
+             f"[{lo:g}, {hi:g}): profile label zeta u err shape err (shape: u over the window's mean velocity)"]
+    got = []
+    for label, c in flows:
+        p = equal_speed(c, lo, hi, t_from)
+        if p is None:
+            lines.append(f"# {label}: fewer than 2 windows at that speed")
+            continue
+        lines.append(f"# {label}: {p['n']} windows, their mean velocity {p['mean']:.3f}")
+        lines += [f"profile {label} {p['zeta'][k]:.2f} {p['u'][k]:.4f} {p['err'][k]:.4f} {p['shape'][k]:.4f} "
+                  f"{p['shape_err'][k]:.4f}" for k in np.nonzero(p["inside"])[0]]
+        got.append((label, p))
+    for label, p in got[1:]:
+        ref_label, ref = got[0]
+        both = p["inside"] & ref["inside"]
+        dev = (p["shape"] - ref["shape"])[both] / np.hypot(p["shape_err"], ref["shape_err"])[both]
+        k = np.argmax(np.abs(dev))
+        lines.append(f"# {label} against {ref_label}: the shapes' (difference / its error) rms {np.sqrt(np.mean(dev ** 2)):.2f} "
+                     f"over {both.sum()} bins, largest {dev[k]:+.2f} at zeta {p['zeta'][both][k]:.2f}")
+    return "\n".join(lines) + "\n", got
+
+
+def profile_figure(got, lo, hi, plt):
+    fig, ax = plt.subplots(figsize=(5, 5))
+    for label, p in got:
+        k = p["inside"]
+        ax.errorbar(p["u"][k], p["zeta"][k], xerr=p["err"][k], fmt=".-", ms=3, lw=0.8,
+                    label=f"{label}: {p['n']} windows, mean {p['mean']:.3f}")
+    ax.set_xlabel("velocity ($\\sqrt{gd}$)")
+    ax.set_ylabel("height above the base (d)")
+    ax.set_title(f"windows with mean velocity above $z_0$ in [{lo:g}, {hi:g})", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
 
 
 def columns(path):
@@ -184,11 +282,12 @@ def mode_figure(marked, every, plt):
     return fig
 
 
-def report(flows, length, mode=None):
+def report(flows, length, mode=None, t_from=0.0):
     lines = [f"# segments of {length:g} tau along each chain of holds: label start end u_mean_above_z0 z_std z_above_3.5"]
     for label, c in flows:
         lines.append(f"# {label}: {len(c['thetas'])} stages at {sorted(set(c['thetas']))} deg, "
                      f"{c['bounds'][-1]:.1f} tau; first / last window {c['u_windows'][0]:.3f} / {c['u_windows'][-1]:.3f}")
+        lines.append(mean_line(label, c, t_from))
         if mode:
             lines.append(mode_line(label, c, *mode))
         for a, b, u, zs, hi in segments(c, length):
@@ -230,6 +329,10 @@ def main():
                     help="also fit the elastic mode in pieces of L tau, and tau_mode = A u^p over them")
     ap.add_argument("--tables", nargs=3, action="append", default=[], metavar=("LABEL", "STAGES.txt", "RHEOLOGY.txt"),
                     help="with --mode-every: also a sweep's stages, from repose plot's STEM_stages.txt and STEM_rheology.txt")
+    ap.add_argument("--from", dest="t_from", type=float, default=0.0, metavar="T",
+                    help="the windows' mean velocity and --profiles from time T of each chain's clock on")
+    ap.add_argument("--profiles", nargs=2, type=float, metavar=("U0", "U1"),
+                    help="also the velocity profile of the windows with mean velocity above z_0 in [U0, U1)")
     ap.add_argument("--out", default=".")
     ap.add_argument("--stem", default="history")
     a = ap.parse_args()
@@ -239,13 +342,18 @@ def main():
         sys.exit(f"repose_history: --mode {a.mode[0]:g} {a.mode[1]:g}: the interval must end after it starts")
     if a.mode_every is not None and not a.mode_every > 0:
         sys.exit(f"repose_history: --mode-every {a.mode_every:g}: the piece length must be a positive time in tau")
+    if a.profiles is not None and not a.profiles[1] > a.profiles[0]:
+        sys.exit(f"repose_history: --profiles {a.profiles[0]:g} {a.profiles[1]:g}: the speed range must end above its start")
     if any(len(f) < 2 for f in a.flow):
         sys.exit("repose_history: each --flow needs a label and at least one stage file")
     try:
         flows = [(f[0], chain([r for path in f[1:] for r in stages_of([path])])) for f in a.flow]
     except ValueError as e:
         sys.exit(f"repose_history: {e}")
-    text = report(flows, a.segments, a.mode)
+    text = report(flows, a.segments, a.mode, a.t_from)
+    if a.profiles:
+        more, got = profile_report(flows, *a.profiles, a.t_from)
+        text += more
     if a.mode_every:
         sets = [(label, mode_pieces(c, a.mode_every)) for label, c in flows]
         sets += [(label, stage_entries(st, rh)) for label, st, rh in a.tables]
@@ -260,6 +368,8 @@ def main():
     write_atomically(base + ".png", lambda p: fig.savefig(p, dpi=120, format="png"))
     if a.mode_every:
         write_atomically(base + "_mode.png", lambda p: mode_figure(marked, a.mode_every, plt).savefig(p, dpi=120, format="png"))
+    if a.profiles:
+        write_atomically(base + "_profiles.png", lambda p: profile_figure(got, *a.profiles, plt).savefig(p, dpi=120, format="png"))
     write_atomically(base + ".txt", lambda p: open(p, "w").write(text))
     sys.stdout.write(text)
 

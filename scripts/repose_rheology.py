@@ -93,10 +93,10 @@ def bagnold_fit(zeta, u, h):
 def window_means(stage, b0):
     """Per window of the stage, from the cumulative window profiles (mass ~ phi n and momentum
     ~ u phi n per bin; the stress times n, whose one nonlinear part, M u_x u_z / V in the kinetic
-    stress, vanishes with u_z): the mean velocity of the bins above b0 (half of bin b0 counted)
-    and mu at b0."""
+    stress, vanishes with u_z): the mean velocity of the bins above b0 (half of bin b0 counted),
+    mu at b0 and the window's velocity profile (nan in bins the window left empty)."""
     names = sorted(stage["windows"], key=lambda k: int(k.split("_")[1]))
-    means, mus, prev = [], [], (0.0, 0.0, 0.0)
+    means, mus, profiles, prev = [], [], [], (0.0, 0.0, 0.0)
     for w in names:
         p = stage["windows"][w]["analysis/profiles"]
         n = float(p["samples"][()][0])
@@ -108,8 +108,9 @@ def window_means(stage, b0):
         weight[b0] = 0.5
         means.append(np.sum(weight * dp) / np.sum(weight * dm))
         mus.append(abs(ds[0, 2]) / ds[2, 2])
+        profiles.append(np.divide(dp, dm, out=np.full_like(dp, np.nan), where=dm > 1e-12 * m.max()))
         prev = cum
-    return np.array(means), np.array(mus)
+    return np.array(means), np.array(mus), np.array(profiles)
 
 
 def slope(t, y):
@@ -147,7 +148,7 @@ def stage_rheology(stage):
     if r["windows"] >= 3:
         start, span = stage_clock(stage["thermo/time"][()])
         mid = start + (np.arange(r["windows"]) + 0.5) * span / r["windows"]
-        means, mus = window_means(stage, b0)
+        means, mus, r["u_profiles"] = window_means(stage, b0)
         r["a_meas"], r["a_err"] = slope(mid, means)
         r["a_pred_err"] = np.cos(th) * np.std(mus, ddof=1) / np.sqrt(len(mus))
         r["u_first"], r["u_end"] = means[0], means[-1]

@@ -20,6 +20,11 @@
 # is refused. --tables: a sweep's stages from `repose plot`'s STEM_stages.txt and
 # STEM_rheology.txt joined on theta with u = u_surf (u_mean/u_surf); a fit at twice the median
 # period (a wander of z) and an unresolved one kept out of the law, an angle listed twice left out.
+# --from, --profiles: the statistical inefficiency of an AR(1) series against its closed form;
+# three flows whose windows cycle through three speeds with one profile shape and 2% noise: the
+# mean profile and shape of the windows at one speed exact, a flow with the same shape agreeing
+# with the first and one with a tilted shape not; the report's rows and figure written, an empty
+# speed range refused.
 #   test_history.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
@@ -42,11 +47,12 @@ spread_of = lambda t: 0.1 * (np.floor(t / 6.0 + 1e-9) + 1)  # the chain's z spre
 def spread_rows(t_chain):  # z alternating about 3 by the chain's spread at each row
     return 3.0 + spread_of(t_chain) * (-1.0) ** np.arange(len(t_chain))
 
-def write(path, start, windows, z_rows=spread_rows, u_of=u_of):
+def write(path, start, windows, z_rows=spread_rows, u_of=u_of, profiles=None):
     """A stage of `windows` windows of 2 tau (thermo rows every 0.1 tau) that starts at `start`
     on the chain's clock and at 0 on its own, its z the rows z_rows gives at the rows' centres
-    on the chain's clock (None: no z), its windows' velocity u_of at their midpoints there;
-    returns its window midpoints on the chain's clock."""
+    on the chain's clock (None: no z), its windows' velocity u_of at their midpoints there, or
+    each window's velocity profile the rows of `profiles` give (windows x bins); returns its
+    window midpoints on the chain's clock."""
     rows = 20 * windows
     mids = start + 2.0 * (np.arange(windows) + 0.5)
     with h5py.File(path, "w") as f:
@@ -57,13 +63,14 @@ def write(path, start, windows, z_rows=spread_rows, u_of=u_of):
             g["thermo/z_all"] = z_rows(start + 0.1 * (0.5 + np.arange(rows)))
         def put(p, n, u):
             p["z"], p["packing_fraction"], p["samples"] = z, phi, np.array([float(n)])
-            vel = np.zeros((len(z), 3)); vel[:, 0] = np.where(inside, u, 0.0); p["velocity"] = vel
+            vel = np.zeros((len(z), 3)); vel[:, 0] = np.where(inside, u, 0.0); p["velocity"] = vel  # u: one or per bin
             s = np.zeros((len(z), 3, 3)); s[:, 2, 2] = szz; s[:, 0, 2] = s[:, 2, 0] = -0.37 * szz
             p["stress"], p["stress_kinetic"] = s, np.zeros_like(s)
             p["inertial_number"], p["mu"] = np.where(inside, 0.02, 0.0), np.where(inside, 0.37, 0.0)
+        cum = (lambda w: u_of(mids[:w]).mean()) if profiles is None else (lambda w: profiles[:w].mean(0))
         for w in range(windows):  # cumulative, as the sweep writes them
-            put(g.create_group(f"windows/w_{w}/analysis/profiles"), 20 * (w + 1), u_of(mids[:w + 1]).mean())
-        put(g.create_group("analysis/profiles"), 20 * windows, u_of(mids).mean())
+            put(g.create_group(f"windows/w_{w}/analysis/profiles"), 20 * (w + 1), cum(w + 1))
+        put(g.create_group("analysis/profiles"), 20 * windows, cum(windows))
     return mids
 
 lengths = [8, 8, 5]
@@ -145,6 +152,36 @@ assert [(e[0], round(e[1], 9)) for e in entries] == [("21.500", 1.8), ("21.000",
 kinds = {e[0]: e[3] for e in rh.elastic([("pw", pieces), ("tab", entries)])[1][1]}
 assert kinds == {"21.500": "other", "21.000": "law", "20.500": "law", "20.000": "bound"}, kinds
 print("--tables: stages joined on theta, the wander and the unresolved stage kept out of the law")
+
+# --from and --profiles: the inefficiency of an AR(1) series with lag-one correlation 0.8 is
+# (1 + 0.8) / (1 - 0.8) = 9, of white noise 1. Three flows of 60 windows whose window speeds
+# cycle through 0.5, 1 and 2 times a profile g(zeta) = 1.5 sqrt(zeta / 30) (mean 1 over the
+# layer), each bin and window with its own 2% noise; flow "tilted" has g times
+# 1 + 0.1 (zeta / 30 - 0.5). At speeds in [0.7, 1.4) each flow's mean profile must be the mean
+# of the 20 middle windows' profiles and its shape that of their profiles over their speeds;
+# "same" must agree with "first" in shape (rms of difference / error near 1) and "tilted" must not.
+rng = np.random.default_rng(5)
+x = np.zeros(20000)
+for k in range(1, len(x)):
+    x[k] = 0.8 * x[k - 1] + rng.normal()
+assert abs(rh.inefficiency(x) / 9.0 - 1) < 0.15 and rh.inefficiency(rng.normal(size=20000)) < 1.2, rh.inefficiency(x)
+g = np.where(inside, 1.5 * np.sqrt(np.clip(z, 0, None) / 30.0), 0.0)
+speed = np.tile([0.5, 1.0, 2.0], 20)
+flows = {}
+for label, tilt in [("first", 0.0), ("same", 0.0), ("tilted", 0.1)]:
+    prof = speed[:, None] * g * (1 + tilt * (z / 30.0 - 0.5)) * (1 + 0.02 * rng.normal(size=(60, len(z))))
+    write(f"{tmp}/prof_{label}.h5", 0.0, 60, profiles=prof)
+    c = rh.chain(rr.stages_of([f"{tmp}/prof_{label}.h5"]))
+    p = rh.equal_speed(c, 0.7, 1.4, 0.0)
+    mid = speed == 1.0
+    assert p["n"] == 20 and np.allclose(p["u"][inside], prof[mid].mean(0)[inside], rtol=1e-12, atol=0), label
+    assert np.allclose(p["shape"][inside], (prof[mid] / c["u_windows"][mid, None]).mean(0)[inside], rtol=1e-12, atol=0)
+    flows[label] = c
+    assert rh.equal_speed(c, 0.7, 1.4, 120.0) is None  # no window from 120 tau on, the end (--from)
+text, got = rh.profile_report(list(flows.items()), 0.7, 1.4, 0.0)
+rms = {l.split()[1]: float(l.split("rms ")[1].split()[0]) for l in text.splitlines() if " against first" in l}
+assert 0.6 < rms["same"] < 1.5 and rms["tilted"] > 3, rms
+print("--profiles: one speed's mean profile and shape exact; shapes", rms)
 PY
 out=$tmp/out
 /usr/bin/python3 "$scripts/repose_history.py" --flow "chain" "$tmp"/hold_{0,1,2}.h5.stage_0.h5 \
@@ -175,5 +212,10 @@ grep -qE '^# tau_mode = A u\^p over 6 resolved fits of the elastic line: A = [0-
 grep -q '^mode tab 21.500 1.800 1.500 0.200 1.600 other$' "$tmp/pwt/history.txt"
 grep -q '^# tau_mode = A u^p over 8 resolved fits of the elastic line' "$tmp/pwt/history.txt"
 refused 'piece length must be a positive' --flow x "$tmp/hold_0.h5.stage_0.h5" --mode-every -1
+/usr/bin/python3 "$scripts/repose_history.py" --flow first "$tmp/prof_first.h5" --flow tilted "$tmp/prof_tilted.h5" \
+  --profiles 0.7 1.4 --from 20 --out "$tmp/prof" > /dev/null
+test -s "$tmp/prof/history_profiles.png" && test "$(grep -c '^profile tilted ' "$tmp/prof/history.txt")" = 30
+grep -qE '^# first: windows from 20 tau: 50, mean velocity above z_0 1\.1[0-9]* \+- [0-9.]+ \(one independent per' "$tmp/prof/history.txt"
+refused 'speed range must end above its start' --flow x "$tmp/hold_0.h5.stage_0.h5" --profiles 1.4 0.7
 grep -qE '^# osc: elastic mode over 0 to 160 tau: tau_mode [0-9.]+ \+- [0-9.]+, Q [0-9.]+, period 0.7' "$tmp/osc/history.txt"
 echo "test_history: passed"
