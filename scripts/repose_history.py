@@ -173,9 +173,14 @@ def profile_figure(got, lo, hi, plt):
         k = p["inside"]
         ax.errorbar(p["u"][k], p["zeta"][k], xerr=p["err"][k], fmt=".-", ms=3, lw=0.8,
                     label=f"{label}: {p['n']} windows, mean {p['mean']:.3f}")
-    ax.set_xlabel("velocity ($\\sqrt{gd}$)")
-    ax.set_ylabel("height above the base (d)")
-    ax.set_title(f"windows with mean velocity above $z_0$ in [{lo:g}, {hi:g})", fontsize=9)
+    return labelled(fig, ax, "velocity ($\\sqrt{gd}$)", "height above the base (d)",
+                    f"windows with mean velocity above $z_0$ in [{lo:g}, {hi:g})")
+
+
+def labelled(fig, ax, xlabel, ylabel, title):
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=8)
     ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
@@ -274,12 +279,8 @@ def mode_figure(marked, every, plt):
         ax.plot(u, a * u ** p, "k--", lw=0.8, label=f"{a:.2f} u^{p:.2f}")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("mean velocity ($\\sqrt{gd}$)")
-    ax.set_ylabel("tau_mode ($\\tau$)")
-    ax.set_title(f"pieces of {every:g} $\\tau$ and sweep stages; open: lower bounds, x: another line", fontsize=8)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return fig
+    return labelled(fig, ax, "mean velocity ($\\sqrt{gd}$)", "tau_mode ($\\tau$)",
+                    f"pieces of {every:g} $\\tau$ and sweep stages; open: lower bounds, x: another line")
 
 
 def report(flows, length, mode=None, t_from=0.0):
