@@ -47,16 +47,18 @@ from repose_rheology import segments, stage_clock, stages_of  # noqa: E402
 def chain(rows):
     """The stages' windows and thermo rows end to end, in the order given, on a clock that
     starts at 0 with the first stage: a dict with the keys that segments() reads, plus the stage
-    boundaries and angles, each window's velocity profile and the first stage's heights above
-    the base (zeta) and depth h."""
+    boundaries and angles, each window's velocity profile (on the stages' common grid of depth
+    bins, nan in bins above a stage's top bin) and the heights of the bins above the first
+    stage's base (zeta) and its depth h."""
     missing = [r["theta"] for r in rows if "z_all" not in r or "t_windows" not in r]
     if missing:
         raise ValueError(f"a stage at {missing[0]:.3f} deg has no thermo z_all or fewer than 3 windows")
-    bins = {len(r["zeta"]) for r in rows}
-    if len(bins) > 1:
-        raise ValueError(f"the stages have depth profiles of {sorted(bins)} bins: not one pile's chain")
+    grids = {(round(r["z"][0], 9), round(r["z"][1] - r["z"][0], 9)) for r in rows}
+    if len(grids) > 1:
+        raise ValueError(f"the stages' depth bins start and step differently, {sorted(grids)}: not one pile's chain")
+    tallest = max(rows, key=lambda r: len(r["z"]))
     out = dict(thermo_t=[], z_all=[], t_windows=[], u_windows=[], u_profiles=[], bounds=[0.0], thetas=[],
-               zeta=rows[0]["zeta"], h=rows[0]["h"])
+               zeta=tallest["z"] - (rows[0]["z"] - rows[0]["zeta"])[0], h=rows[0]["h"])
     for r in rows:
         start, span = stage_clock(r["thermo_t"])
         shift = out["bounds"][-1] - start
@@ -64,7 +66,9 @@ def chain(rows):
             out[key].append(r[key] + shift)
         out["z_all"].append(r["z_all"])
         out["u_windows"].append(r["u_windows"])
-        out["u_profiles"].append(r["u_profiles"])
+        # a stage's grid may end lower (the top bin is where its pile reached); the bins above are empty
+        out["u_profiles"].append(np.pad(r["u_profiles"], ((0, 0), (0, len(out["zeta"]) - len(r["z"]))),
+                                        constant_values=np.nan))
         out["bounds"].append(out["bounds"][-1] + span)
         out["thetas"].append(r["theta"])
     for key in ("thermo_t", "z_all", "t_windows", "u_windows", "u_profiles"):

@@ -143,7 +143,7 @@ def stage_rheology(stage):
              mu_0=mu[b0], a_pred=np.sin(th) - mu[b0] * np.cos(th),
              rho=s[b0, 2, 2] / (mass_above * np.cos(th)) / (6.0 / np.pi),
              rms_fit=np.sqrt(np.mean((u[band] - u0 - c * (h ** 1.5 - (h - z[band] + base) ** 1.5)) ** 2)),
-             core_I=inertial[core], core_mu=mu[core], zeta=z - base, u_profile=u, phi_profile=phi)
+             core_I=inertial[core], core_mu=mu[core], z=z, zeta=z - base, u_profile=u, phi_profile=phi)
     r["a_meas"], r["a_err"], r["a_pred_err"] = np.nan, np.nan, np.nan
     if r["windows"] >= 3:
         start, span = stage_clock(stage["thermo/time"][()])

@@ -24,7 +24,8 @@
 # three flows whose windows cycle through three speeds with one profile shape and 2% noise: the
 # mean profile and shape of the windows at one speed exact, a flow with the same shape agreeing
 # with the first and one with a tilted shape not; the report's rows and figure written, an empty
-# speed range refused.
+# speed range refused; a stage whose depth grid ends lower padded with empty bins, one whose grid
+# starts elsewhere refused.
 #   test_history.sh SCRIPT_DIR
 set -euo pipefail
 scripts=$1
@@ -182,6 +183,26 @@ text, got = rh.profile_report(list(flows.items()), 0.7, 1.4, 0.0)
 rms = {l.split()[1]: float(l.split("rms ")[1].split()[0]) for l in text.splitlines() if " against first" in l}
 assert 0.6 < rms["same"] < 1.5 and rms["tilted"] > 3, rms
 print("--profiles: one speed's mean profile and shape exact; shapes", rms)
+
+def regrid(path, change):  # every profile of a stage file passed through change(name, data)
+    with h5py.File(path, "r+") as f:
+        groups = []
+        f.visititems(lambda n, o: groups.append(o) if n.endswith("analysis/profiles") else None)
+        for grp in groups:
+            for name in list(grp):
+                data = change(name, grp[name][()])
+                del grp[name]
+                grp[name] = data
+# a stage whose grid ends a bin lower (its pile reached less high) joins the chain with that bin
+# empty; one whose grid starts half a bin higher is refused (below, from the command line)
+write(f"{tmp}/short.h5", 42.0, 4)
+regrid(f"{tmp}/short.h5", lambda name, d: d if name == "samples" else d[:-1])
+c = rh.chain([r for p in [paths[0], f"{tmp}/short.h5"] for r in rr.stages_of([p])])
+assert c["u_profiles"].shape == (12, len(z)) and np.all(np.isnan(c["u_profiles"][8:, -1]))
+assert np.allclose(c["u_profiles"][:, inside], u_of(np.append(mids[:8], 42 + 2.0 * (np.arange(4) + 0.5)))[:, None], rtol=1e-12, atol=0)
+write(f"{tmp}/shifted.h5", 42.0, 4)
+regrid(f"{tmp}/shifted.h5", lambda name, d: d + 0.5 if name == "z" else d)
+print("chain of profiles: a grid that ends lower padded with empty bins")
 PY
 out=$tmp/out
 /usr/bin/python3 "$scripts/repose_history.py" --flow "chain" "$tmp"/hold_{0,1,2}.h5.stage_0.h5 \
@@ -216,6 +237,7 @@ refused 'piece length must be a positive' --flow x "$tmp/hold_0.h5.stage_0.h5" -
   --profiles 0.7 1.4 --from 20 --out "$tmp/prof" > /dev/null
 test -s "$tmp/prof/history_profiles.png" && test "$(grep -c '^profile tilted ' "$tmp/prof/history.txt")" = 30
 grep -qE '^# first: windows from 20 tau: 50, mean velocity above z_0 1\.1[0-9]* \+- [0-9.]+ \(one independent per' "$tmp/prof/history.txt"
+refused 'depth bins start and step differently' --flow x "$tmp/hold_0.h5.stage_0.h5" "$tmp/shifted.h5"
 refused 'speed range must end above its start' --flow x "$tmp/hold_0.h5.stage_0.h5" --profiles 1.4 0.7
 grep -qE '^# osc: elastic mode over 0 to 160 tau: tau_mode [0-9.]+ \+- [0-9.]+, Q [0-9.]+, period 0.7' "$tmp/osc/history.txt"
 echo "test_history: passed"
