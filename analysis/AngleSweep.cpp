@@ -145,7 +145,7 @@ class StageRunner {
     if (raising && ke_last > s_.ke_start) return Outcome::Started;
     if (raising && enough && ke_last < s_.ke_stop) return Outcome::Stopped;
     const auto steady = s_.relaxation_test ? kinetic_energy_relaxed : kinetic_energy_steady;
-    if (!raising && enough && steady(means, s_.min_windows, s_.steady_tolerance)) return Outcome::Steady;
+    if (!raising && !s_.hold && enough && steady(means, s_.min_windows, s_.steady_tolerance)) return Outcome::Steady;
     return Outcome::WindowLimit;
   }
 
@@ -309,7 +309,12 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
   if (p.phase == Progress::Lowering) {
     const Stage st = runner.run(*pipe, p.theta, false, k, resumed, checkpoint);
     p.stages.push_back(st);
-    if (st.outcome == Outcome::Stopped) {
+    if (s.hold) {
+      if (st.outcome != Outcome::Stopped) p.flowing = pipe->engine->state();
+      p.flowing_theta = p.theta;
+      log << "hold: done at " << p.theta << " deg (" << name(st.outcome) << ")\n";
+      p.phase = Progress::Done;
+    } else if (st.outcome == Outcome::Stopped) {
       r.theta_r_lo = p.theta;
       r.theta_r_hi = p.flowing_theta;
       p.rest = pipe->engine->state();
@@ -431,6 +436,12 @@ void require_at_rest(const RunConfig& c, const Scene& scene) {
 std::string describe_sweep(const RunConfig& c) {
   const SweepSpec& s = c.sweep;
   std::ostringstream log;
+  if (s.hold) {
+    log << "sweep: a hold (sweep.hold): one stage at theta = " << s.theta_start << " deg of " << s.max_windows << " windows of "
+        << s.window << " steps, never judged steady, ended early only if KE/N falls below " << s.ke_stop
+        << "; no theta_r, no raising; a checkpoint after every window (" << c.checkpoint << ")\n";
+    return log.str();
+  }
   if (s.raise_only)
     log << "sweep: raise only, from the scene at rest at theta = " << s.raise_from << " deg (sweep.raise_from; no lowering, no theta_r)\n";
   log << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
@@ -546,7 +557,8 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log_to, bool resume) {
   assemble(c, p);
   const SweepResult& result = p.result;
   log << std::fixed << std::setprecision(3);
-  if (s.raise_only) log << "raised from rest at " << s.raise_from << " deg";
+  if (s.hold) log << "held at " << s.theta_start << " deg";
+  else if (s.raise_only) log << "raised from rest at " << s.raise_from << " deg";
   else log << "theta_r in [" << result.theta_r_lo << ", " << result.theta_r_hi << "] deg";
   if (result.theta_m_hi > 0) log << ", theta_m in (" << result.theta_m_lo << ", " << result.theta_m_hi << "] deg";
   else if (s.raise_only) log << ", at rest up to " << p.at_rest << " deg (raise_max " << s.raise_max << ")";

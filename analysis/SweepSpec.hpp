@@ -26,6 +26,10 @@ struct SweepSpec {
   bool raise_only = false;
   double raise_from = 0;
   double ke_start = 1e-3;
+  // Set: a hold. One stage at theta_start of max_windows windows, never judged steady (a flow
+  // that stops ends it too), then done: no theta_r, no raising. Its end state is the
+  // checkpoint's /sweep_progress/flowing, from which the next hold of a chain starts.
+  bool hold = false;
 };
 
 }  // namespace repose

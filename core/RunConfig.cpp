@@ -134,7 +134,9 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
   t.get("ke_start", s.ke_start, 0, 1e6);
   s.raise_only = t.has("raise_from");
   t.get("raise_from", s.raise_from, -90, 90);
-  if (s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + number_text(s.theta_start) + ")");
+  t.get("hold", s.hold);
+  if (s.hold && s.raise_only) t.fail("hold", "cannot be combined with sweep.raise_from (a hold lowers nothing and raises nothing)");
+  if (!s.hold && s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + number_text(s.theta_start) + ")");
   if (s.max_windows < s.min_windows) t.fail("max_windows", "must be >= min_windows");
   if (s.ke_start <= s.ke_stop) t.fail("ke_start", "must be above ke_stop");
   if (s.raise_only && s.raise_from + s.raise_step > s.raise_max + 1e-9)
