@@ -47,6 +47,9 @@ set_tests_properties(test_history PROPERTIES LABELS analysis)
 # The structure of a pile at rest (phi, z, rattlers, friction mobilisation) against a lattice with known answers.
 add_test(NAME test_pile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_pile.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_pile PROPERTIES LABELS analysis)
+# A pile's response to a step in theta (period, first peak, settled displacement, overshoot, creep) against a known damped ring.
+add_test(NAME test_step COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_step.sh ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(test_step PROPERTIES LABELS analysis)
 # The size comparison table (KE, z, the oscillation's period and amplitude, tau_c) against known signals.
 add_test(NAME test_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_compare.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_compare PROPERTIES LABELS analysis)
