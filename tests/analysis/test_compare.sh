@@ -7,10 +7,7 @@
 # changes after); --tile's per-tile coordination of the final frame against a brute-force O(N^2)
 # count on random spheres (two radii, a periodic plane); a file without the analysis stage is refused.
 #   test_compare.sh SCRIPT_DIR
-set -euo pipefail
-scripts=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/lib.sh"
 /usr/bin/python3 - "$tmp" <<'PY'
 import sys, h5py, numpy as np
 tmp = sys.argv[1]
@@ -58,9 +55,5 @@ tile_row=$(/usr/bin/python3 "$scripts/repose_compare.py" "$tmp/small.h5" --after
 echo "$tile_row"
 [[ "$(echo "$tile_row" | awk '{print $2, $3, $4, $5, $6}')" == "4 $(cat "$tmp/tiles.txt")" ]] || { echo "tiles: expected 4 $(cat "$tmp/tiles.txt")"; exit 1; }
 for f in cmp.txt cmp.png cmp.pdf; do [[ -s $tmp/fig/$f ]] || { echo "no $f"; exit 1; }; done
-set +e
-/usr/bin/python3 "$scripts/repose_compare.py" "$tmp/bare.h5" --out "$tmp/fig" > "$tmp/bare.log" 2>&1
-rc=$?
-set -e
-[[ $rc -ne 0 ]] && grep -q "has no particles/final/frozen" "$tmp/bare.log" || { echo "bare file: exit $rc"; cat "$tmp/bare.log"; exit 1; }
+refused "has no particles/final/frozen" repose_compare.py "$tmp/bare.h5" --out "$tmp/fig"
 echo "compare ok"

@@ -7,10 +7,7 @@
 # coherence time only the lower bound the record gives; a file without profiles is refused with a
 # message and a non-zero exit.
 #   test_period.sh SCRIPT_DIR
-set -euo pipefail
-scripts=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/lib.sh"
 /usr/bin/python3 - "$tmp" <<'PY'
 import sys, h5py, numpy as np
 tmp = sys.argv[1]
@@ -41,9 +38,5 @@ assert abs(h - 25.0) < 1e-9, h
 assert abs(period / 0.7 - 1) < 5e-3, period
 assert abs(c / (4 * h / period) - 1) < 1e-3 and abs(ratio / (c / kn ** 0.5) - 1) < 1e-3, (c, ratio)
 PY
-set +e
-/usr/bin/python3 "$scripts/repose_period.py" "$tmp/bare.h5" > "$tmp/bare.log" 2>&1
-rc=$?
-set -e
-[[ $rc -ne 0 ]] && grep -q "needs /thermo and /analysis/profiles" "$tmp/bare.log" || { echo "bare file: exit $rc"; cat "$tmp/bare.log"; exit 1; }
+refused "needs /thermo and /analysis/profiles" repose_period.py "$tmp/bare.h5"
 echo "period ok"

@@ -9,10 +9,7 @@
 # and mu of the configuration the file carries (not the defaults), a spring of a pair out of contact
 # ignored; the table file; a missing group and a pile too shallow for a bulk refused.
 #   test_pile.sh SCRIPT_DIR
-set -euo pipefail
-scripts=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/lib.sh"
 /usr/bin/python3 - "$tmp" <<'PY'
 import sys, h5py, numpy as np
 tmp = sys.argv[1]
@@ -87,12 +84,6 @@ assert r["contacts"] == total, r["contacts"]
 assert abs(r["mob"] - (0.3 * inplane + vertical + 0.95 * base) / total) < 1e-9, r["mob"]
 assert abs(r["mob90"] - (vertical + base) / total) < 1e-12 and abs(r["sliding"] - vertical / total) < 1e-12
 PY
-set +e
-/usr/bin/python3 "$scripts/repose_pile.py" "$tmp/lattice.h5" --group /sweep_progress/rest > "$tmp/nogroup.log" 2>&1
-rc1=$?
-/usr/bin/python3 "$scripts/repose_pile.py" "$tmp/shallow.h5" > "$tmp/shallow.log" 2>&1
-rc2=$?
-set -e
-[[ $rc1 -ne 0 ]] && grep -q "has no state group /sweep_progress/rest" "$tmp/nogroup.log" || { echo "missing group: exit $rc1"; cat "$tmp/nogroup.log"; exit 1; }
-[[ $rc2 -ne 0 ]] && grep -q "no bulk to measure phi in" "$tmp/shallow.log" || { echo "shallow pile: exit $rc2"; cat "$tmp/shallow.log"; exit 1; }
+refused "has no state group /sweep_progress/rest" repose_pile.py "$tmp/lattice.h5" --group /sweep_progress/rest
+refused "no bulk to measure phi in" repose_pile.py "$tmp/shallow.h5"
 echo "pile ok"

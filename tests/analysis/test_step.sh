@@ -8,10 +8,7 @@
 # the time between the centres of the first period after the trough and of the last period); a
 # flowing run and a file without images are refused.
 #   test_step.sh SCRIPT_DIR
-set -euo pipefail
-scripts=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/lib.sh"
 /usr/bin/python3 - "$tmp" <<'PY'
 import sys, h5py, numpy as np
 tmp = sys.argv[1]
@@ -71,12 +68,6 @@ drift_true = creep * ((6.0 - T / 2) - (t_trough + T / 2))
 assert abs(drift / drift_true - 1) < 0.03, (drift, drift_true)
 assert abs(top_settled / (creep * (t_trough + cycles * T / 2)) - 1) < 0.03, top_settled
 PY
-set +e
-/usr/bin/python3 "$scripts/repose_step.py" "$tmp/flow.h5" --state "$tmp/state.h5" > "$tmp/flow.log" 2>&1
-rc1=$?
-/usr/bin/python3 "$scripts/repose_step.py" "$tmp/bare.h5" --state "$tmp/state.h5" > "$tmp/bare.log" 2>&1
-rc2=$?
-set -e
-[[ $rc1 -ne 0 ]] && grep -q "does not ring" "$tmp/flow.log" || { echo "flow: exit $rc1"; cat "$tmp/flow.log"; exit 1; }
-[[ $rc2 -ne 0 ]] && grep -q "no particle frames with images" "$tmp/bare.log" || { echo "bare: exit $rc2"; cat "$tmp/bare.log"; exit 1; }
+refused "does not ring" repose_step.py "$tmp/flow.h5" --state "$tmp/state.h5"
+refused "no particle frames with images" repose_step.py "$tmp/bare.h5" --state "$tmp/state.h5"
 echo "step ok"
