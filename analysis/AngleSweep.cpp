@@ -7,11 +7,13 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <iomanip>
 #include <sstream>
 #include <vector>
 
 #include "analysis/RelaxationFit.hpp"
+#include "analysis/TiltRamp.hpp"
 #include "core/AtomicFile.hpp"
 #include "core/BuildInfo.hpp"
 #include "core/Checkpoint.hpp"
@@ -49,10 +51,27 @@ std::string describe(const RelaxationFit& f) {
 }
 
 struct Stage {
-  double theta = 0;
+  double theta = 0;  // a continuous tilt's: where it began
   Outcome outcome = Outcome::WindowLimit;
   double ke_mean = 0, ke_last = 0;  // of the last window, per flowing particle
+  // A continuous tilt that started: the angles of the thermo rows either side of the moment KE/N
+  // last rose past ke_start (taken at once into the protocol's theta_m, so not checkpointed).
+  double start_lo = 0, start_hi = 0;
 };
+
+bool tilting(const SweepSpec& s) { return s.tilt_rate > 0; }
+
+// The windows a continuous tilt from theta0 needs to reach raise_max.
+int tilt_windows(const RunConfig& c, double theta0) {
+  const double per_window = c.sweep.tilt_rate * c.setup.dt * double(c.sweep.window);
+  return std::max(1, int(std::ceil((c.sweep.raise_max - theta0) / per_window - 1e-9)));
+}
+
+// The most windows any stage of the sweep can have.
+int most_windows(const RunConfig& c) {
+  const SweepSpec& s = c.sweep;
+  return tilting(s) ? std::max(s.max_windows, tilt_windows(c, std::min(s.raise_from, s.theta_end))) : s.max_windows;
+}
 
 // The file that holds stage k's group until the sweep assembles its output (written atomically
 // when the stage ends: a stage file that exists is complete).
@@ -101,6 +120,7 @@ class StageRunner {
   // raising: theta goes up from a pile at rest (stops when the flow starts, or stays at rest).
   // resumed.windows > 0: the stage goes on after that window, the engine at that moment's state
   // and the observers' states read from the checkpoint.
+  // A raise with sweep.tilt_rate set is one continuous tilt from theta up to raise_max.
   Stage run(Pipeline& pipe, double theta, bool raising, int k, const StagePartial& resumed, const WindowDone& done) {
     Engine& engine = *pipe.engine;
     engine.set_gravity(Gravity{c_.setup.gravity.g, theta});
@@ -110,8 +130,13 @@ class StageRunner {
     Stage st;
     st.theta = theta;
     st.ke_last = part.ke_last;
+    // Windows are all s_.window steps long, so a resumed tilt knows the step it began at.
+    ramp_ = raising && tilting(s_) ? std::optional<TiltRamp>(TiltRamp{theta, s_.tilt_rate, c_.setup.dt,
+                                                                      engine.step() - part.windows * s_.window, s_.tilt_every})
+                                   : std::nullopt;
+    const int windows = ramp_ ? tilt_windows(c_, theta) : s_.max_windows;
     int w = part.windows;
-    for (; w < s_.max_windows; ++w) {
+    for (; w < windows; ++w) {
       window(engine, *analysis, part, st);
       part.means.push_back(st.ke_mean);
       if (root())
@@ -121,18 +146,19 @@ class StageRunner {
           analysis->write(out);
           out.close();
         });
-      log_ << "  theta " << std::fixed << std::setprecision(3) << theta << "  window " << w << std::scientific
+      log_ << "  theta " << std::fixed << std::setprecision(3) << (ramp_ ? ramp_->theta_at(engine.step()) : theta) << "  window " << w << std::scientific
            << std::setprecision(3) << "  KE/N mean " << st.ke_mean << "  last " << st.ke_last;
       if (s_.relaxation_test && !raising) log_ << "  " << describe(fit_relaxation(part.means));
       log_ << "\n" << std::flush;
-      st.outcome = outcome(part.means, w, raising, st.ke_last);
+      st.outcome = ramp_ ? tilt_outcome(w + 1 == windows, st.ke_last) : outcome(part.means, w, raising, st.ke_last);
       if (st.outcome != Outcome::WindowLimit) break;
       part.windows = w + 1;
       part.ke_last = st.ke_last;
-      if (w + 1 < s_.max_windows) done(part, engine, *analysis);
-      if (w + 1 < s_.max_windows) stop_if_asked(c_, "after window " + std::to_string(w) + " of stage " + std::to_string(k));
+      if (w + 1 < windows) done(part, engine, *analysis);
+      if (w + 1 < windows) stop_if_asked(c_, "after window " + std::to_string(w) + " of stage " + std::to_string(k));
     }
-    write_stage(k, std::min(w + 1, s_.max_windows), part, *analysis, st);
+    if (ramp_ && st.outcome == Outcome::Started) find_start(part, st);
+    write_stage(k, std::min(w + 1, windows), part, *analysis, st);
     log_ << "stage " << stage_group(k) << ": theta " << std::fixed << std::setprecision(3) << theta << " " << name(st.outcome) << "\n";
     return st;
   }
@@ -149,6 +175,21 @@ class StageRunner {
     return Outcome::WindowLimit;
   }
 
+  // A continuous tilt: started, or at the last window (raise_max) at rest or still slipping.
+  Outcome tilt_outcome(bool last, double ke_last) const {
+    if (ke_last > s_.ke_start) return Outcome::Started;
+    if (!last) return Outcome::WindowLimit;
+    return ke_last < s_.ke_stop ? Outcome::Stopped : Outcome::WindowLimit;
+  }
+
+  // The thermo rows either side of the moment KE/N last rose past ke_start: the start angle.
+  void find_start(const StagePartial& part, Stage& st) const {
+    std::size_t r = part.thermo.size() - thermo_width;
+    while (r >= thermo_width && part.thermo[r - thermo_width + 2] > s_.ke_start) r -= thermo_width;
+    st.start_hi = ramp_->theta_at(long(part.thermo[r]));
+    st.start_lo = r >= thermo_width ? ramp_->theta_at(long(part.thermo[r - thermo_width])) : ramp_->theta0;
+  }
+
   // The stage's file, atomically: its thermo rows, its windows' files, its cumulative analysis.
   void write_stage(int k, int windows, const StagePartial& part, AnalysisStage& analysis, const Stage& st) const {
     if (!root()) return;
@@ -158,9 +199,16 @@ class StageRunner {
       for (std::size_t r = 0; r < part.thermo.size(); r += thermo_width)
         for (int f = 0; f < thermo_width; ++f) out.append(group + "/thermo/" + thermo_fields[f], part.thermo[r + f]);
       for (int w = 0; w < windows; ++w) out.copy_from(window_file(c_, k, w), window_group(k, w));
+      if (ramp_)
+        for (std::size_t r = 0; r < part.thermo.size(); r += thermo_width)
+          out.append(group + "/thermo/theta", ramp_->theta_at(long(part.thermo[r])));
       out.set_prefix(group);
       analysis.write(out);
       out.attribute("/", "theta", st.theta);
+      if (ramp_) {
+        out.attribute("/", "tilt_rate", s_.tilt_rate);
+        out.attribute("/", "tilt_every", double(s_.tilt_every));
+      }
       out.attribute("/", "outcome", std::string(name(st.outcome)));
       out.set_prefix("");
       out.close();
@@ -177,7 +225,8 @@ class StageRunner {
       const long next_sample = analysis.next_sample(step);
       const long target = std::min(next_line, next_sample);
       const bool sampling = target == next_sample;
-      engine.run(target - step, sampling);
+      if (ramp_) run_tilting(engine, *ramp_, c_.setup.gravity.g, target - step, sampling);
+      else engine.run(target - step, sampling);
       if (sampling) analysis.sample(engine);
       if (target != next_line) continue;
       const Thermo t = engine.thermo();
@@ -198,6 +247,7 @@ class StageRunner {
   const RunConfig& c_;
   const SweepSpec& s_;
   std::ostream& log_;
+  std::optional<TiltRamp> ramp_;  // the stage under way is a continuous tilt
 };
 
 // The angles of the lowering part: step, then fine_step below fine_below, down to theta_end
@@ -302,9 +352,9 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
   auto start_raising = [&] {
     p.phase = Progress::Raising;
     p.at_rest = r.theta_r_lo;
-    p.theta = p.at_rest + s.raise_step;
+    p.theta = tilting(s) ? p.at_rest : p.at_rest + s.raise_step;
     pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, p.rest, log));
-    if (p.theta > s.raise_max + 1e-9) p.phase = Progress::Done;
+    if (p.theta > s.raise_max + 1e-9 || (tilting(s) && p.theta >= s.raise_max)) p.phase = Progress::Done;
   };
   if (p.phase == Progress::Lowering) {
     const Stage st = runner.run(*pipe, p.theta, false, k, resumed, checkpoint);
@@ -344,6 +394,22 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
       p.flowing = trial.engine->state();
     }
     if (++p.bisection == s.bisections) start_raising();
+  } else if (p.phase == Progress::Raising && tilting(s)) {
+    const Stage st = runner.run(*pipe, p.theta, true, k, resumed, checkpoint);
+    p.stages.push_back(st);
+    if (st.outcome == Outcome::Started) {
+      r.theta_m_lo = st.start_lo;
+      r.theta_m_hi = st.start_hi;
+      log << "tilt: the flow started between " << st.start_lo << " and " << st.start_hi << " deg, "
+          << (st.start_hi - p.theta) / s.tilt_rate << " time units after the tilt began at " << p.theta << " deg\n";
+    } else {
+      if (st.outcome == Outcome::Stopped) {
+        p.rest = pipe->engine->state();
+        p.rest_theta = s.raise_max;
+      }
+      p.at_rest = s.raise_max;
+    }
+    p.phase = Progress::Done;
   } else if (p.phase == Progress::Raising) {
     const Stage st = runner.run(*pipe, p.theta, true, k, resumed, checkpoint);
     p.stages.push_back(st);
@@ -368,7 +434,7 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
 // A completed stage's window files, once the checkpoint no longer needs them.
 void remove_window_files(const RunConfig& c, int k) {
   if (!root()) return;
-  for (int w = 0; w < c.sweep.max_windows; ++w) std::remove(window_file(c, k, w).c_str());
+  for (int w = 0; w < most_windows(c); ++w) std::remove(window_file(c, k, w).c_str());
 }
 
 // The sweep's output at `path` from the completed stages' files and the summary, atomically.
@@ -396,6 +462,7 @@ void write_output(const RunConfig& c, const Progress& p, const std::string& path
     out.attribute("/sweep", "theta_m_lo", r.theta_m_lo);
     out.attribute("/sweep", "theta_m_hi", r.theta_m_hi);
     out.attribute("/sweep", "ke_stop", c.sweep.ke_stop);
+    out.attribute("/sweep", "ke_start", c.sweep.ke_start);
     out.close();
   });
 }
@@ -411,7 +478,7 @@ void assemble(const RunConfig& c, Progress& p) {
 RunConfig first_stage(const RunConfig& c) {
   RunConfig first = c;  // the sweep sets theta itself: the log's gravity line shows its start
   const SweepSpec& s = c.sweep;
-  first.setup.gravity.theta_deg = s.raise_only ? s.raise_from + s.raise_step : s.theta_start;
+  first.setup.gravity.theta_deg = !s.raise_only ? s.theta_start : tilting(s) ? s.raise_from : s.raise_from + s.raise_step;
   return first;
 }
 
@@ -433,6 +500,13 @@ void require_at_rest(const RunConfig& c, const Scene& scene) {
                       " (start from the state of a pile that stopped, e.g. a sweep's checkpoint between raise stages)");
 }
 
+std::string raise_text(const RunConfig& c) {
+  const SweepSpec& s = c.sweep;
+  if (!tilting(s)) return "raising in steps of " + number_text(s.raise_step);
+  return "a continuous tilt at " + number_text(s.tilt_rate) + " deg per unit time (sweep.tilt_rate), the gravity updated every " +
+         std::to_string(s.tilt_every) + " steps (a staircase of " + number_text(s.tilt_rate * c.setup.dt * double(s.tilt_every)) + " deg)";
+}
+
 std::string describe_sweep(const RunConfig& c) {
   const SweepSpec& s = c.sweep;
   std::ostringstream log;
@@ -448,8 +522,8 @@ std::string describe_sweep(const RunConfig& c) {
       << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
       << s.steady_tolerance << (s.relaxation_test ? " and relaxed to within it (exponential fit)" : "") << ", stopped below KE/N = " << s.ke_stop << "; theta_r refined by " << s.bisections
-      << " bisections; theta_m by raising in steps of " << s.raise_step << " up to " << s.raise_max
-      << " until KE/N > " << s.ke_start << "; a checkpoint after every window (" << c.checkpoint << ")\n";
+      << " bisections; theta_m by " << raise_text(c) << " up to " << s.raise_max << " until KE/N > " << s.ke_start
+      << "; a checkpoint after every window (" << c.checkpoint << ")\n";
   return log.str();
 }
 
@@ -484,6 +558,10 @@ void sweep_status(const RunConfig& c, std::ostream& log, bool preview) {
     const double theta = bisecting ? 0.5 * (r.theta_r_lo + r.theta_r_hi) : p.theta;
     log << "; stage " << p.stages.size() << " at theta " << theta;
     if (bisecting) log << " (trial " << p.bisection + 1 << " of " << c.sweep.bisections << ")";
+    const bool tilt = p.phase == Progress::Raising && tilting(c.sweep);
+    if (tilt) log << " (a continuous tilt)";
+    if (tilt && p.stage.windows > 0)
+      log << ", now at theta " << theta + c.sweep.tilt_rate * c.setup.dt * double(p.stage.windows * c.sweep.window);
     if (p.stage.windows > 0)
       log << " under way: " << p.stage.windows << " windows done, KE/N of the last " << std::scientific << p.stage.means.back()
           << std::fixed << "; " << describe(fit_relaxation(p.stage.means));
@@ -541,7 +619,7 @@ SweepResult run_sweep(const RunConfig& c, std::ostream& log_to, bool resume) {
     require_at_rest(c, scene);
     p.phase = Progress::Raising;
     p.at_rest = s.raise_from;
-    p.theta = s.raise_from + s.raise_step;
+    p.theta = tilting(s) ? s.raise_from : s.raise_from + s.raise_step;
     pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, scene, log));
   } else {
     p.theta = p.flowing_theta = s.theta_start;

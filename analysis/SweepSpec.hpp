@@ -6,6 +6,7 @@
 //   (analysis/RelaxationFit.hpp) projects the last window within steady_tolerance of its end.
 //   Stopped: the kinetic energy per flowing particle at the end of a window is below ke_stop.
 //   Started (raising theta from rest): it is above ke_start at the end of a window.
+//   A continuous tilt (tilt_rate > 0) raises theta within one stage instead of from stage to stage.
 namespace repose {
 
 struct SweepSpec {
@@ -26,6 +27,11 @@ struct SweepSpec {
   bool raise_only = false;
   double raise_from = 0;
   double ke_start = 1e-3;
+  // > 0: the raise is one continuous tilt at tilt_rate degrees per unit time from the pile at
+  // rest up to raise_max (analysis/TiltRamp.hpp), the gravity updated every tilt_every steps,
+  // instead of stages raise_step apart; the flow has started when KE/N passes ke_start.
+  double tilt_rate = 0;
+  long tilt_every = 1;
   // Set: a hold. One stage at theta_start of max_windows windows, never judged steady (a flow
   // that stops ends it too), then done: no theta_r, no raising. Its end state is the
   // checkpoint's /sweep_progress/flowing, from which the next hold of a chain starts.

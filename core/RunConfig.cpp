@@ -135,11 +135,18 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
   s.raise_only = t.has("raise_from");
   t.get("raise_from", s.raise_from, -90, 90);
   t.get("hold", s.hold);
+  t.get("tilt_rate", s.tilt_rate, 0, 1e6);
+  t.get("tilt_every", s.tilt_every, 1, 9e18);
+  if (s.hold && s.tilt_rate > 0) t.fail("tilt_rate", "cannot be combined with sweep.hold (a hold raises nothing)");
+  if (s.window % s.tilt_every != 0)
+    t.fail("tilt_every", "must divide sweep.window (" + std::to_string(s.window) + " steps), so that every window starts a gravity update");
   if (s.hold && s.raise_only) t.fail("hold", "cannot be combined with sweep.raise_from (a hold lowers nothing and raises nothing)");
   if (!s.hold && s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + number_text(s.theta_start) + ")");
   if (s.max_windows < s.min_windows) t.fail("max_windows", "must be >= min_windows");
   if (s.ke_start <= s.ke_stop) t.fail("ke_start", "must be above ke_stop");
-  if (s.raise_only && s.raise_from + s.raise_step > s.raise_max + 1e-9)
+  if (s.raise_only && s.tilt_rate > 0 && s.raise_from >= s.raise_max)
+    t.fail("raise_from", "must be below raise_max (" + number_text(s.raise_max) + "), where the continuous tilt ends");
+  if (s.raise_only && s.tilt_rate == 0 && s.raise_from + s.raise_step > s.raise_max + 1e-9)
     t.fail("raise_from", "plus raise_step (" + number_text(s.raise_step) + ") must not exceed raise_max (" + number_text(s.raise_max) + ")");
   t.reject_unknown();
 }

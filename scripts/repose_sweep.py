@@ -309,6 +309,27 @@ def tau_c_figure(stages, theta_r, first, out, stem, save, plt, fit_below=None):
     print("\n".join(lines))
 
 
+def tilt_figure(sw, tilts, out, stem, save, plt):
+    """A continuous tilt's (sweep.tilt_rate) kinetic energy against the ramp's angle, with ke_start
+    and the start bracket theta_m (the sweep's attributes)."""
+    if not tilts:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for st in tilts:
+        ax.semilogy(st["thermo/theta"][()], st["thermo/ke_trans"][()],
+                    label=f"from {st.attrs['theta']:.2f} deg at {st.attrs['tilt_rate']:g} deg/tau ({outcome_of(st)})")
+    lo, hi = sw.attrs["theta_m_lo"], sw.attrs["theta_m_hi"]
+    if hi > 0:
+        ax.axvspan(lo, hi, color="0.85", label=rf"$\theta_m$ in ({lo:.3f}, {hi:.3f}]")
+    start = sw.attrs.get("ke_start")
+    if start is not None:
+        ax.axhline(start, color="0.5", lw=0.8, ls="--", label="ke_start")
+    ax.set_xlabel(r"$\theta$ [deg] (the tilt's ramp)")
+    ax.set_ylabel(r"kinetic energy per flowing particle $[m g d]$")
+    ax.legend(fontsize=7)
+    save(fig, out, f"{stem}_tilt")
+
+
 def sweep_figures(f, out, stem, save, plt, theta_r_given=None, fit_below=None):
     """Every figure of a sweep's output. theta_r_given: fit tau_c against this stop angle instead
     of the sweep's own bracket (a sweep that has not stopped yet, or the fits' sensitivity to it);
@@ -317,11 +338,13 @@ def sweep_figures(f, out, stem, save, plt, theta_r_given=None, fit_below=None):
     stages = [sw[k] for k in sorted((k for k in sw if k.startswith("stage_")), key=lambda k: int(k.split("_")[1]))]
     fig, ax = plt.subplots(figsize=(6, 4))
     for st in stages:
-        ax.semilogy(st["thermo/time"][()], st["thermo/ke_trans"][()], label=f"{st.attrs['theta']:.2f} ({outcome_of(st)})")
+        tilt = f" tilted at {st.attrs['tilt_rate']:g} deg/tau" if "tilt_rate" in st.attrs else ""
+        ax.semilogy(st["thermo/time"][()], st["thermo/ke_trans"][()], label=f"{st.attrs['theta']:.2f}{tilt} ({outcome_of(st)})")
     ax.set_xlabel(r"$t / \tau$")
     ax.set_ylabel(r"kinetic energy per flowing particle $[m g d]$")
     ax.legend(fontsize=6, ncol=2)
     save(fig, out, f"{stem}_sweep_kinetic_energy")
+    tilt_figure(sw, [st for st in stages if "thermo/theta" in st], out, stem, save, plt)
     stage_figures(f, out, stem, save, plt, stages)
     tau_c_figure(stages, *stop_angle(sw, theta_r_given), out, stem, save, plt, fit_below)
     from repose_stages import table

@@ -111,6 +111,8 @@ set_tests_properties(test_sweep PROPERTIES LABELS cli)
 
 add_test(NAME test_sweep_hold COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_hold.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_sweep_hold PROPERTIES LABELS cli)
+add_test(NAME test_sweep_tilt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_tilt.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_sweep_tilt PROPERTIES LABELS cli)
 # sweep.steady_test = "relaxation": every window's decision against an independent fit.
 add_test(NAME test_sweep_relaxation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_relaxation.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_sweep_relaxation PROPERTIES LABELS cli)
