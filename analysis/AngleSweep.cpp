@@ -516,14 +516,20 @@ std::string describe_sweep(const RunConfig& c) {
         << "; no theta_r, no raising; a checkpoint after every window (" << c.checkpoint << ")\n";
     return log.str();
   }
-  if (s.raise_only)
-    log << "sweep: raise only, from the scene at rest at theta = " << s.raise_from << " deg (sweep.raise_from; no lowering, no theta_r)\n";
+  const std::string raise = "theta_m by " + raise_text(c) + " up to " + number_text(s.raise_max) + " until KE/N > " +
+                            number_text(s.ke_start) + "; a checkpoint after every window (" + c.checkpoint + ")\n";
+  if (s.raise_only) {
+    log << "sweep: raise only, from the scene at rest at theta = " << s.raise_from
+        << " deg (sweep.raise_from; no lowering, no theta_r); windows of " << s.window << " steps";
+    if (!tilting(s)) log << " (" << s.min_windows << " to " << s.max_windows << " per stage), at rest below KE/N = " << s.ke_stop;
+    log << "; " << raise;
+    return log.str();
+  }
   log << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
       << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
       << s.steady_tolerance << (s.relaxation_test ? " and relaxed to within it (exponential fit)" : "") << ", stopped below KE/N = " << s.ke_stop << "; theta_r refined by " << s.bisections
-      << " bisections; theta_m by " << raise_text(c) << " up to " << s.raise_max << " until KE/N > " << s.ke_start
-      << "; a checkpoint after every window (" << c.checkpoint << ")\n";
+      << " bisections; " << raise;
   return log.str();
 }
 
