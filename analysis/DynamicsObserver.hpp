@@ -105,11 +105,15 @@ class DynamicsObserver final : public Observer<Space> {
     const auto flag = s.p.flag;
     const DepthBins bins = bins_;
     Kokkos::deep_copy(flow, 0.0);
-    Kokkos::parallel_for("repose::bin_mean_flow", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
-      if (flag(i) == Frozen) return;
-      const int b = bins.of(x(i, 2));
-      Kokkos::atomic_add(&flow(b, 0), m(i));
-      Kokkos::atomic_add(&flow(b, 1), m(i) * v(i, 0));
+    const int n = s.p.n;
+    // One thread per bin, the particles in index order: the same sums bit for bit however the
+    // threads are scheduled (atomic adds would sum in the order the threads reach a bin).
+    Kokkos::parallel_for("repose::bin_mean_flow", Kokkos::RangePolicy<Space>(0, bins.count), KOKKOS_LAMBDA(int b) {
+      for (int i = 0; i < n; ++i) {
+        if (flag(i) == Frozen || bins.of(x(i, 2)) != b) continue;
+        flow(b, 0) += m(i);
+        flow(b, 1) += m(i) * v(i, 0);
+      }
     });
   }
 

@@ -87,15 +87,20 @@ class ProfileObserver final : public Observer<Space> {
     const auto m = s.p.mass, r = s.p.radius;
     const auto flag = s.p.flag;
     const DepthBins bins = bins_;
-    Kokkos::parallel_for("repose::profile_particles", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
-      if (flag(i) == Frozen) return;
-      const double z = x(i, 2), ri = r(i), mi = m(i);
-      for (int b = bins.of(z - ri); b <= bins.of(z + ri); ++b) Kokkos::atomic_add(&sums(b, Volume), bins.sphere_volume_in(b, z, ri));
-      const int b = bins.of(z);
-      const double vx = v(i, 0), vy = v(i, 1), vz = v(i, 2);
-      const double add[] = {mi, mi * vx, mi * vy, mi * vz, mi * (vx * vx + vy * vy + vz * vz),
-                            mi * vx * vx, mi * vy * vy, mi * vz * vz, mi * vx * vz, mi * vx * vy, mi * vy * vz};
-      for (int f = 0; f < 11; ++f) Kokkos::atomic_add(&sums(b, Mass + f), add[f]);
+    const int n = s.p.n;
+    // One thread per bin, the particles in index order: the same sums bit for bit however the
+    // threads are scheduled (atomic adds would sum in the order the threads reach a bin).
+    Kokkos::parallel_for("repose::profile_particles", Kokkos::RangePolicy<Space>(0, bins.count), KOKKOS_LAMBDA(int b) {
+      for (int i = 0; i < n; ++i) {
+        if (flag(i) == Frozen) continue;
+        const double z = x(i, 2), ri = r(i), mi = m(i);
+        if (b >= bins.of(z - ri) && b <= bins.of(z + ri)) sums(b, Volume) += bins.sphere_volume_in(b, z, ri);
+        if (bins.of(z) != b) continue;
+        const double vx = v(i, 0), vy = v(i, 1), vz = v(i, 2);
+        const double add[] = {mi, mi * vx, mi * vy, mi * vz, mi * (vx * vx + vy * vy + vz * vz),
+                              mi * vx * vx, mi * vy * vy, mi * vz * vz, mi * vx * vz, mi * vx * vy, mi * vy * vz};
+        for (int f = 0; f < 11; ++f) sums(b, Mass + f) += add[f];
+      }
     });
   }
 
@@ -108,22 +113,23 @@ class ProfileObserver final : public Observer<Space> {
     const auto pf = s.stats.pair_force;
     const DepthBins bins = bins_;
     const Box box = s.box;
-    Kokkos::parallel_for("repose::profile_contacts", Kokkos::RangePolicy<Space>(0, s.p.n), KOKKOS_LAMBDA(int i) {
-      for (int k = 0; k < count(i); ++k) {
-        if (pf(i, k, 4) == 0.0) continue;
-        const int j = neigh(i, k);
-        Vec3 l{x(i, 0) - x(j, 0), x(i, 1) - x(j, 1), x(i, 2) - x(j, 2)};
-        box.minimum_image(l);
-        const double f[3] = {pf(i, k, 0), pf(i, k, 1), pf(i, k, 2)}, lv[3] = {l.x, l.y, l.z};
-        const double zi = x(i, 2), zj = x(j, 2);
-        const int b0 = bins.of(kmin(zi, zj)), b1 = bins.of(kmax(zi, zj));
-        for (int b = b0; b <= b1; ++b) {
+    const int n = s.p.n;
+    // One thread per bin, in the contacts' order (see particles()).
+    Kokkos::parallel_for("repose::profile_contacts", Kokkos::RangePolicy<Space>(0, bins.count), KOKKOS_LAMBDA(int b) {
+      for (int i = 0; i < n; ++i)
+        for (int k = 0; k < count(i); ++k) {
+          if (pf(i, k, 4) == 0.0) continue;
+          const int j = neigh(i, k);
+          const double zi = x(i, 2), zj = x(j, 2);
+          if (b < bins.of(kmin(zi, zj)) || b > bins.of(kmax(zi, zj))) continue;
           const double w = bins.segment_fraction_in(b, zj, zi);
-          if (w > 0)
-            for (int a = 0; a < 3; ++a)
-              for (int c = 0; c < 3; ++c) Kokkos::atomic_add(&sums(b, C0 + 3 * a + c), w * f[a] * lv[c]);
+          if (!(w > 0)) continue;
+          Vec3 l{x(i, 0) - x(j, 0), x(i, 1) - x(j, 1), zi - zj};
+          box.minimum_image(l);
+          const double f[3] = {pf(i, k, 0), pf(i, k, 1), pf(i, k, 2)}, lv[3] = {l.x, l.y, l.z};
+          for (int a = 0; a < 3; ++a)
+            for (int c = 0; c < 3; ++c) sums(b, C0 + 3 * a + c) += w * f[a] * lv[c];
         }
-      }
     });
   }
 

@@ -142,7 +142,7 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
     t.fail("tilt_every", "must divide sweep.window (" + std::to_string(s.window) + " steps), so that every window starts a gravity update");
   if (s.hold && s.raise_only) t.fail("hold", "cannot be combined with sweep.raise_from (a hold lowers nothing and raises nothing)");
   if (!s.hold && s.theta_end >= s.theta_start) t.fail("theta_end", "must be below theta_start (" + number_text(s.theta_start) + ")");
-  if (s.max_windows < s.min_windows) t.fail("max_windows", "must be >= min_windows");
+  if (!s.hold && s.max_windows < s.min_windows) t.fail("max_windows", "must be >= min_windows (a hold alone has no min_windows)");
   if (s.ke_start <= s.ke_stop) t.fail("ke_start", "must be above ke_stop");
   if (s.raise_only && s.tilt_rate > 0 && s.raise_from >= s.raise_max)
     t.fail("raise_from", "must be below raise_max (" + number_text(s.raise_max) + "), where the continuous tilt ends");

@@ -5,7 +5,7 @@
 # and so runs its full length. The hold must write that sweep's first stage bit for bit (thermo
 # rows and every window's profiles), even with a steady_tolerance under which any stage is
 # steady. It must end there (one stage, no theta_r) whatever theta_end is, and log so. Its
-# checkpoint's /sweep_progress/flowing is the stage's end state, and a second hold starts from
+# checkpoint's /sweep_progress/flowing is the stage's end state, and a second hold (of 2 windows, fewer than the file's min_windows, which a hold ignores) starts from
 # it. A hold with sweep.raise_from is refused, naming the key, with nothing written.
 #   test_sweep_hold.sh REPOSE_BINARY
 set -euo pipefail
@@ -46,7 +46,7 @@ assert abs(ke / ke_row - 1) < 1e-9, (ke, ke_row)  # the state at the stage's las
 print(f"hold: stage 0 the same as the full-length sweep's, {len(da)} datasets bit for bit; the checkpoint's "
       f"end state has the last row's KE/N {ke:.6e}")
 PY
-"$repose" sweep "$tmp/sweep.toml" --set sweep.hold=true --set sweep.max_windows=3 --set sweep.theta_start=23 \
+"$repose" sweep "$tmp/sweep.toml" --set sweep.hold=true --set sweep.max_windows=2 --set sweep.theta_start=23 \
   --set scene.kind=\"state\" --set scene.state_file=\"$tmp/hold.h5.checkpoint\" \
   --set scene.state_group=\"/sweep_progress/flowing\" --set output.file=\"$tmp/next.h5\" > "$tmp/next.log" 2>&1 ||
   { cat "$tmp/next.log"; exit 1; }
