@@ -51,26 +51,31 @@ std::string describe(const RelaxationFit& f) {
 }
 
 struct Stage {
-  double theta = 0;  // a continuous tilt's: where it began
+  double theta = 0;  // a ramp's: where it began
   Outcome outcome = Outcome::WindowLimit;
   double ke_mean = 0, ke_last = 0;  // of the last window, per flowing particle
-  // A continuous tilt that started: the angles of the thermo rows either side of the moment KE/N
-  // last rose past ke_start (taken at once into the protocol's theta_m, so not checkpointed).
-  double start_lo = 0, start_hi = 0;
+  // A ramp that started (a raise) or stopped (a lowering) the flow: the angles of the thermo rows
+  // either side of the moment KE/N last crossed ke_start (ke_stop), and the ramp's angle at the
+  // stage's end (taken at once into the protocol's brackets, so not checkpointed).
+  double cross_lo = 0, cross_hi = 0, theta_last = 0;
 };
 
 bool tilting(const SweepSpec& s) { return s.tilt_rate > 0; }
+bool lowering_ramp(const SweepSpec& s) { return s.lower_rate > 0; }
 
-// The windows a continuous tilt from theta0 needs to reach raise_max.
-int tilt_windows(const RunConfig& c, double theta0) {
-  const double per_window = c.sweep.tilt_rate * c.setup.dt * double(c.sweep.window);
-  return std::max(1, int(std::ceil((c.sweep.raise_max - theta0) / per_window - 1e-9)));
+// The windows a ramp at `rate` needs from theta0 to theta1.
+int ramp_windows(const RunConfig& c, double theta0, double theta1, double rate) {
+  const double per_window = rate * c.setup.dt * double(c.sweep.window);
+  return std::max(1, int(std::ceil(std::fabs(theta1 - theta0) / per_window - 1e-9)));
 }
 
 // The most windows any stage of the sweep can have.
 int most_windows(const RunConfig& c) {
   const SweepSpec& s = c.sweep;
-  return tilting(s) ? std::max(s.max_windows, tilt_windows(c, std::min(s.raise_from, s.theta_end))) : s.max_windows;
+  int most = s.max_windows;
+  if (tilting(s)) most = std::max(most, ramp_windows(c, std::min(s.raise_from, s.theta_end), s.raise_max, s.tilt_rate));
+  if (lowering_ramp(s)) most = std::max(most, ramp_windows(c, s.theta_start, s.theta_end, s.lower_rate));
+  return most;
 }
 
 // The file that holds stage k's group until the sweep assembles its output (written atomically
@@ -120,8 +125,9 @@ class StageRunner {
   // raising: theta goes up from a pile at rest (stops when the flow starts, or stays at rest).
   // resumed.windows > 0: the stage goes on after that window, the engine at that moment's state
   // and the observers' states read from the checkpoint.
-  // A raise with sweep.tilt_rate set is one continuous tilt from theta up to raise_max.
-  Stage run(Pipeline& pipe, double theta, bool raising, int k, const StagePartial& resumed, const WindowDone& done) {
+  // rate != 0: the stage is one ramp from theta at `rate` deg per unit time, to raise_max (a
+  // raise, sweep.tilt_rate) or to theta_end (a lowering, sweep.lower_rate, rate < 0).
+  Stage run(Pipeline& pipe, double theta, bool raising, double rate, int k, const StagePartial& resumed, const WindowDone& done) {
     Engine& engine = *pipe.engine;
     engine.set_gravity(Gravity{c_.setup.gravity.g, theta});
     auto analysis = pipe.new_analysis(engine);
@@ -131,10 +137,9 @@ class StageRunner {
     st.theta = theta;
     st.ke_last = part.ke_last;
     // Windows are all s_.window steps long, so a resumed tilt knows the step it began at.
-    ramp_ = raising && tilting(s_) ? std::optional<TiltRamp>(TiltRamp{theta, s_.tilt_rate, c_.setup.dt,
-                                                                      engine.step() - part.windows * s_.window, s_.tilt_every})
-                                   : std::nullopt;
-    const int windows = ramp_ ? tilt_windows(c_, theta) : s_.max_windows;
+    ramp_ = rate != 0 ? std::optional<TiltRamp>(TiltRamp{theta, rate, c_.setup.dt, engine.step() - part.windows * s_.window, s_.tilt_every})
+                      : std::nullopt;
+    const int windows = ramp_ ? ramp_windows(c_, theta, raising ? s_.raise_max : s_.theta_end, std::fabs(rate)) : s_.max_windows;
     int w = part.windows;
     for (; w < windows; ++w) {
       window(engine, *analysis, part, st);
@@ -150,14 +155,15 @@ class StageRunner {
            << std::setprecision(3) << "  KE/N mean " << st.ke_mean << "  last " << st.ke_last;
       if (s_.relaxation_test && !raising) log_ << "  " << describe(fit_relaxation(part.means));
       log_ << "\n" << std::flush;
-      st.outcome = ramp_ ? tilt_outcome(w + 1 == windows, st.ke_last) : outcome(part.means, w, raising, st.ke_last);
+      st.outcome = ramp_ ? ramp_outcome(w + 1 == windows, raising, st.ke_last) : outcome(part.means, w, raising, st.ke_last);
       if (st.outcome != Outcome::WindowLimit) break;
       part.windows = w + 1;
       part.ke_last = st.ke_last;
       if (w + 1 < windows) done(part, engine, *analysis);
       if (w + 1 < windows) stop_if_asked(c_, "after window " + std::to_string(w) + " of stage " + std::to_string(k));
     }
-    if (ramp_ && st.outcome == Outcome::Started) find_start(part, st);
+    if (ramp_) st.theta_last = ramp_->theta_at(engine.step());
+    if (ramp_ && st.outcome == (raising ? Outcome::Started : Outcome::Stopped)) find_crossing(part, raising, st);
     write_stage(k, std::min(w + 1, windows), part, *analysis, st);
     log_ << "stage " << stage_group(k) << ": theta " << std::fixed << std::setprecision(3) << theta << " " << name(st.outcome) << "\n";
     return st;
@@ -175,19 +181,25 @@ class StageRunner {
     return Outcome::WindowLimit;
   }
 
-  // A continuous tilt: started, or at the last window (raise_max) at rest or still slipping.
-  Outcome tilt_outcome(bool last, double ke_last) const {
-    if (ke_last > s_.ke_start) return Outcome::Started;
+  // A ramp's outcome after a window. A raise: started, or at the last window (raise_max) at rest
+  // or still slipping. A lowering: stopped, or at the last window (theta_end) still flowing.
+  Outcome ramp_outcome(bool last, bool raising, double ke_last) const {
+    if (raising && ke_last > s_.ke_start) return Outcome::Started;
+    if (!raising && ke_last < s_.ke_stop) return Outcome::Stopped;
     if (!last) return Outcome::WindowLimit;
     return ke_last < s_.ke_stop ? Outcome::Stopped : Outcome::WindowLimit;
   }
 
-  // The thermo rows either side of the moment KE/N last rose past ke_start: the start angle.
-  void find_start(const StagePartial& part, Stage& st) const {
+  // The ramp's angles at the thermo rows either side of the moment KE/N last crossed to the side
+  // the stage ended on: above ke_start (a raise that started), below ke_stop (a lowering that stopped).
+  void find_crossing(const StagePartial& part, bool raising, Stage& st) const {
+    const auto ended_side = [&](double ke) { return raising ? ke > s_.ke_start : ke < s_.ke_stop; };
     std::size_t r = part.thermo.size() - thermo_width;
-    while (r >= thermo_width && part.thermo[r - thermo_width + 2] > s_.ke_start) r -= thermo_width;
-    st.start_hi = ramp_->theta_at(long(part.thermo[r]));
-    st.start_lo = r >= thermo_width ? ramp_->theta_at(long(part.thermo[r - thermo_width])) : ramp_->theta0;
+    while (r >= thermo_width && ended_side(part.thermo[r - thermo_width + 2])) r -= thermo_width;
+    const double at = ramp_->theta_at(long(part.thermo[r]));
+    const double before = r >= thermo_width ? ramp_->theta_at(long(part.thermo[r - thermo_width])) : ramp_->theta0;
+    st.cross_lo = std::min(at, before);
+    st.cross_hi = std::max(at, before);
   }
 
   // The stage's file, atomically: its thermo rows, its windows' files, its cumulative analysis.
@@ -206,7 +218,7 @@ class StageRunner {
       analysis.write(out);
       out.attribute("/", "theta", st.theta);
       if (ramp_) {
-        out.attribute("/", "tilt_rate", s_.tilt_rate);
+        out.attribute("/", "tilt_rate", ramp_->rate);  // negative: a lowering
         out.attribute("/", "tilt_every", double(s_.tilt_every));
       }
       out.attribute("/", "outcome", std::string(name(st.outcome)));
@@ -351,13 +363,29 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
   p.stage = StagePartial{};
   auto start_raising = [&] {
     p.phase = Progress::Raising;
-    p.at_rest = r.theta_r_lo;
+    p.at_rest = p.rest_theta;  // theta_r_lo, or below it where a lowering ramp ended
     p.theta = tilting(s) ? p.at_rest : p.at_rest + s.raise_step;
     pipe = std::make_unique<Pipeline>(make_pipeline(c, setup, p.rest, log));
     if (p.theta > s.raise_max + 1e-9 || (tilting(s) && p.theta >= s.raise_max)) p.phase = Progress::Done;
   };
-  if (p.phase == Progress::Lowering) {
-    const Stage st = runner.run(*pipe, p.theta, false, k, resumed, checkpoint);
+  if (p.phase == Progress::Lowering && lowering_ramp(s)) {
+    const Stage st = runner.run(*pipe, p.theta, false, -s.lower_rate, k, resumed, checkpoint);
+    p.stages.push_back(st);
+    if (st.outcome == Outcome::Stopped) {
+      r.theta_r_lo = st.cross_lo;
+      r.theta_r_hi = st.cross_hi;
+      p.rest = pipe->engine->state();
+      p.rest_theta = st.theta_last;
+      log << "lowering: the flow stopped between " << st.cross_lo << " and " << st.cross_hi << " deg, "
+          << (p.theta - st.cross_lo) / s.lower_rate << " time units after the lowering began at " << p.theta
+          << " deg; at rest at " << st.theta_last << " deg when the window ended\n";
+      start_raising();
+    } else {
+      log << "the flow did not stop above theta_end = " << s.theta_end << ": no theta_r\n";
+      p.phase = Progress::Done;
+    }
+  } else if (p.phase == Progress::Lowering) {
+    const Stage st = runner.run(*pipe, p.theta, false, 0, k, resumed, checkpoint);
     p.stages.push_back(st);
     if (s.hold) {
       if (st.outcome != Outcome::Stopped) p.flowing = pipe->engine->state();
@@ -383,7 +411,7 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
   } else if (p.phase == Progress::Bisecting) {
     const double mid = 0.5 * (r.theta_r_lo + r.theta_r_hi);
     Pipeline trial = make_pipeline(c, setup, resumed.windows > 0 ? p.current : p.flowing, log);
-    const Stage st = runner.run(trial, mid, false, k, resumed, checkpoint);
+    const Stage st = runner.run(trial, mid, false, 0, k, resumed, checkpoint);
     p.stages.push_back(st);
     if (st.outcome == Outcome::Stopped) {
       r.theta_r_lo = mid;
@@ -395,13 +423,13 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
     }
     if (++p.bisection == s.bisections) start_raising();
   } else if (p.phase == Progress::Raising && tilting(s)) {
-    const Stage st = runner.run(*pipe, p.theta, true, k, resumed, checkpoint);
+    const Stage st = runner.run(*pipe, p.theta, true, s.tilt_rate, k, resumed, checkpoint);
     p.stages.push_back(st);
     if (st.outcome == Outcome::Started) {
-      r.theta_m_lo = st.start_lo;
-      r.theta_m_hi = st.start_hi;
-      log << "tilt: the flow started between " << st.start_lo << " and " << st.start_hi << " deg, "
-          << (st.start_hi - p.theta) / s.tilt_rate << " time units after the tilt began at " << p.theta << " deg\n";
+      r.theta_m_lo = st.cross_lo;
+      r.theta_m_hi = st.cross_hi;
+      log << "tilt: the flow started between " << st.cross_lo << " and " << st.cross_hi << " deg, "
+          << (st.cross_hi - p.theta) / s.tilt_rate << " time units after the tilt began at " << p.theta << " deg\n";
     } else {
       if (st.outcome == Outcome::Stopped) {
         p.rest = pipe->engine->state();
@@ -411,7 +439,7 @@ void next_stage(const RunConfig& c, const Scene& scene, const EngineSetup& setup
     }
     p.phase = Progress::Done;
   } else if (p.phase == Progress::Raising) {
-    const Stage st = runner.run(*pipe, p.theta, true, k, resumed, checkpoint);
+    const Stage st = runner.run(*pipe, p.theta, true, 0, k, resumed, checkpoint);
     p.stages.push_back(st);
     if (st.outcome == Outcome::Started) {
       r.theta_m_lo = p.at_rest;
@@ -525,6 +553,13 @@ std::string describe_sweep(const RunConfig& c) {
     log << "; " << raise;
     return log.str();
   }
+  if (lowering_ramp(s)) {
+    log << "sweep: theta lowered continuously from " << s.theta_start << " towards " << s.theta_end << " deg at " << s.lower_rate
+        << " deg per unit time (sweep.lower_rate), the gravity updated every " << s.tilt_every << " steps; windows of " << s.window
+        << " steps; stopped when KE/N at a window's end is below " << s.ke_stop
+        << "; theta_r bracketed by the thermo rows either side of KE/N's last fall below it (no bisections); " << raise;
+    return log.str();
+  }
   log << "sweep: theta from " << s.theta_start << " down to " << s.theta_end << " deg in steps of " << s.step
       << (s.fine_below > -90 ? " (" + number_text(s.fine_step) + " below " + number_text(s.fine_below) + ")" : "")
       << "; windows of " << s.window << " steps (" << s.min_windows << " to " << s.max_windows << "), steady within "
@@ -565,9 +600,11 @@ void sweep_status(const RunConfig& c, std::ostream& log, bool preview) {
     log << "; stage " << p.stages.size() << " at theta " << theta;
     if (bisecting) log << " (trial " << p.bisection + 1 << " of " << c.sweep.bisections << ")";
     const bool tilt = p.phase == Progress::Raising && tilting(c.sweep);
+    const bool lower = p.phase == Progress::Lowering && lowering_ramp(c.sweep);
     if (tilt) log << " (a continuous tilt)";
-    if (tilt && p.stage.windows > 0)
-      log << ", now at theta " << theta + c.sweep.tilt_rate * c.setup.dt * double(p.stage.windows * c.sweep.window);
+    if (lower) log << " (a continuous lowering)";
+    const double rate = tilt ? c.sweep.tilt_rate : lower ? -c.sweep.lower_rate : 0;
+    if (rate != 0 && p.stage.windows > 0) log << ", now at theta " << theta + rate * c.setup.dt * double(p.stage.windows * c.sweep.window);
     if (p.stage.windows > 0)
       log << " under way: " << p.stage.windows << " windows done, KE/N of the last " << std::scientific << p.stage.means.back()
           << std::fixed << "; " << describe(fit_relaxation(p.stage.means));

@@ -6,7 +6,8 @@
 //   (analysis/RelaxationFit.hpp) projects the last window within steady_tolerance of its end.
 //   Stopped: the kinetic energy per flowing particle at the end of a window is below ke_stop.
 //   Started (raising theta from rest): it is above ke_start at the end of a window.
-//   A continuous tilt (tilt_rate > 0) raises theta within one stage instead of from stage to stage.
+//   A continuous tilt (tilt_rate > 0) raises theta within one stage instead of from stage to stage;
+//   a continuous lowering (lower_rate > 0) lowers it so.
 namespace repose {
 
 struct SweepSpec {
@@ -32,6 +33,11 @@ struct SweepSpec {
   // instead of stages raise_step apart; the flow has started when KE/N passes ke_start.
   double tilt_rate = 0;
   long tilt_every = 1;
+  // > 0: the lowering is one continuous ramp from theta_start down at lower_rate degrees per unit
+  // time (updated every tilt_every steps) until KE/N at a window's end is below ke_stop, or
+  // theta_end is reached; theta_r is bracketed by the thermo rows around KE/N's last fall below
+  // ke_stop (no bisections), and the raise starts from the pile where the ramp left it.
+  double lower_rate = 0;
   // Set: a hold. One stage at theta_start of max_windows windows, never judged steady (a flow
   // that stops ends it too), then done: no theta_r, no raising. Its end state is the
   // checkpoint's /sweep_progress/flowing, from which the next hold of a chain starts.

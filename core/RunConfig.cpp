@@ -137,7 +137,12 @@ void read_sweep(ConfigTable t, SweepSpec& s) {
   t.get("hold", s.hold);
   t.get("tilt_rate", s.tilt_rate, 0, 1e6);
   t.get("tilt_every", s.tilt_every, 1, 9e18);
+  t.get("lower_rate", s.lower_rate, 0, 1e6);
   if (s.hold && s.tilt_rate > 0) t.fail("tilt_rate", "cannot be combined with sweep.hold (a hold raises nothing)");
+  if (s.lower_rate > 0 && s.hold) t.fail("lower_rate", "cannot be combined with sweep.hold (a hold lowers nothing)");
+  if (s.lower_rate > 0 && s.raise_only) t.fail("lower_rate", "cannot be combined with sweep.raise_from (a raise from rest lowers nothing)");
+  if (s.lower_rate > 0 && t.has("bisections") && s.bisections > 0)
+    t.fail("bisections", "cannot be combined with sweep.lower_rate: a continuous lowering brackets theta_r by its thermo rows (set 0)");
   if (s.window % s.tilt_every != 0)
     t.fail("tilt_every", "must divide sweep.window (" + std::to_string(s.window) + " steps), so that every window starts a gravity update");
   if (s.hold && s.raise_only) t.fail("hold", "cannot be combined with sweep.raise_from (a hold lowers nothing and raises nothing)");

@@ -310,21 +310,22 @@ def tau_c_figure(stages, theta_r, first, out, stem, save, plt, fit_below=None):
 
 
 def tilt_figure(sw, tilts, out, stem, save, plt):
-    """A continuous tilt's (sweep.tilt_rate) kinetic energy against the ramp's angle, with ke_start
-    and the start bracket theta_m (the sweep's attributes)."""
+    """The ramps' (sweep.lower_rate, sweep.tilt_rate) kinetic energy against the ramp's angle, with
+    ke_stop and ke_start and the brackets theta_r and theta_m (the sweep's attributes)."""
     if not tilts:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
     for st in tilts:
         ax.semilogy(st["thermo/theta"][()], st["thermo/ke_trans"][()],
-                    label=f"from {st.attrs['theta']:.2f} deg at {st.attrs['tilt_rate']:g} deg/tau ({outcome_of(st)})")
-    lo, hi = sw.attrs["theta_m_lo"], sw.attrs["theta_m_hi"]
-    if hi > 0:
-        ax.axvspan(lo, hi, color="0.85", label=rf"$\theta_m$ in ({lo:.3f}, {hi:.3f}]")
-    start = sw.attrs.get("ke_start")
-    if start is not None:
-        ax.axhline(start, color="0.5", lw=0.8, ls="--", label="ke_start")
-    ax.set_xlabel(r"$\theta$ [deg] (the tilt's ramp)")
+                    label=f"from {st.attrs['theta']:.2f} deg at {st.attrs['tilt_rate']:+g} deg/tau ({outcome_of(st)})")
+    for name, tex, color in (("theta_r", r"\theta_r", "C7"), ("theta_m", r"\theta_m", "0.85")):
+        lo, hi = sw.attrs[f"{name}_lo"], sw.attrs[f"{name}_hi"]
+        if hi > 0:
+            ax.axvspan(lo, hi, color=color, alpha=0.5, label=rf"${tex}$: {lo:.3f} to {hi:.3f} deg")
+    for key, ls in (("ke_stop", ":"), ("ke_start", "--")):
+        if key in sw.attrs:
+            ax.axhline(sw.attrs[key], color="0.5", lw=0.8, ls=ls, label=key)
+    ax.set_xlabel(r"$\theta$ [deg] (the ramp's)")
     ax.set_ylabel(r"kinetic energy per flowing particle $[m g d]$")
     ax.legend(fontsize=7)
     save(fig, out, f"{stem}_tilt")
@@ -338,7 +339,7 @@ def sweep_figures(f, out, stem, save, plt, theta_r_given=None, fit_below=None):
     stages = [sw[k] for k in sorted((k for k in sw if k.startswith("stage_")), key=lambda k: int(k.split("_")[1]))]
     fig, ax = plt.subplots(figsize=(6, 4))
     for st in stages:
-        tilt = f" tilted at {st.attrs['tilt_rate']:g} deg/tau" if "tilt_rate" in st.attrs else ""
+        tilt = f" tilted at {st.attrs['tilt_rate']:+g} deg/tau" if "tilt_rate" in st.attrs else ""
         ax.semilogy(st["thermo/time"][()], st["thermo/ke_trans"][()], label=f"{st.attrs['theta']:.2f}{tilt} ({outcome_of(st)})")
     ax.set_xlabel(r"$t / \tau$")
     ax.set_ylabel(r"kinetic energy per flowing particle $[m g d]$")

@@ -113,6 +113,8 @@ add_test(NAME test_sweep_hold COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep
 set_tests_properties(test_sweep_hold PROPERTIES LABELS cli)
 add_test(NAME test_sweep_tilt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_tilt.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_sweep_tilt PROPERTIES LABELS cli)
+add_test(NAME test_sweep_lower COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_lower.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_sweep_lower PROPERTIES LABELS cli)
 # sweep.steady_test = "relaxation": every window's decision against an independent fit.
 add_test(NAME test_sweep_relaxation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_relaxation.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_sweep_relaxation PROPERTIES LABELS cli)
