@@ -2,9 +2,10 @@
 // A ramp of the tilt (sweep.tilt_rate; sweep.lower_rate, rate < 0): theta changes at `rate` degrees
 // per unit time from theta0 at step0. The engines hold a constant gravity over a run of steps, so
 // the ramp is applied as a fine staircase: the gravity is set anew every `every` steps, to the
-// ramp's angle at the mean time of the force evaluations it serves (steps s+1 ... s+every after the interval's first step s). For a
-// linear ramp that makes the impulse of each interval exact to second order in every * dt; with
-// every = 1 each force is evaluated at the ramp's own angle (tests/unit/test_tilt_ramp.cpp).
+// ramp's angle at the mean time of the force evaluations it serves (steps s+1 ... s+every after
+// the interval's first step s). For a linear ramp that makes the impulse of each interval exact to
+// second order in every * dt; with every = 1 each force is evaluated at the ramp's own angle
+// (tests/unit/test_tilt_ramp.cpp).
 #include <algorithm>
 #include <cmath>
 
