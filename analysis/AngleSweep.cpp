@@ -137,9 +137,13 @@ class StageRunner {
     st.theta = theta;
     st.ke_last = part.ke_last;
     // Windows are all s_.window steps long, so a resumed tilt knows the step it began at.
-    ramp_ = rate != 0 ? std::optional<TiltRamp>(TiltRamp{theta, rate, c_.setup.dt, engine.step() - part.windows * s_.window, s_.tilt_every})
-                      : std::nullopt;
-    const int windows = ramp_ ? ramp_windows(c_, theta, raising ? s_.raise_max : s_.theta_end, std::fabs(rate)) : s_.max_windows;
+    const double end = raising ? s_.raise_max : s_.theta_end;
+    ramp_ = std::nullopt;
+    if (rate != 0) {
+      ramp_ = TiltRamp{theta, rate, c_.setup.dt, engine.step() - part.windows * s_.window, s_.tilt_every};
+      (raising ? ramp_->hi : ramp_->lo) = end;
+    }
+    const int windows = ramp_ ? ramp_windows(c_, theta, end, std::fabs(rate)) : s_.max_windows;
     int w = part.windows;
     for (; w < windows; ++w) {
       window(engine, *analysis, part, st);

@@ -8,6 +8,7 @@
 // (tests/unit/test_tilt_ramp.cpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/Engine.hpp"
 
@@ -19,15 +20,19 @@ struct TiltRamp {
   double dt = 0;
   long step0 = 0;
   long every = 1;     // steps between gravity updates
+  // The ramp ends at these and holds there (a raise's raise_max, a lowering's theta_end), so
+  // that the last window of a ramp does not run past its end.
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
 
+  double held(double theta) const { return std::clamp(theta, lo, hi); }
   // The ramp's angle at `step` (what a run log and the thermo rows show).
-  double theta_at(long step) const { return theta0 + rate * dt * double(step - step0); }
+  double theta_at(long step) const { return held(theta0 + rate * dt * double(step - step0)); }
   // The first step of the interval that step s (the last completed step) starts or lies in.
   long interval_start(long s) const { return step0 + (s - step0) / every * every; }
   long interval_end(long s) const { return interval_start(s) + every; }
   // The angle the gravity holds while the interval that contains s runs.
   double theta_over(long s) const {
-    return theta0 + rate * dt * (double(interval_start(s) - step0) + 0.5 * double(every + 1));
+    return held(theta0 + rate * dt * (double(interval_start(s) - step0) + 0.5 * double(every + 1)));
   }
 };
 

@@ -49,7 +49,7 @@ print(f"lowering once per window: the staged lowering's {n} rows bit for bit, bo
 PY
 
 # From 16 deg in steps of 100 (0.005 deg), the raise a continuous tilt; killed mid-lowering and resumed.
-ramps=(--set sweep.theta_start=16 --set sweep.bisections=0 --set sweep.lower_rate=0.5 --set sweep.tilt_every=100 --set sweep.tilt_rate=8)
+ramps=(--set sweep.theta_start=16 --set sweep.bisections=0 --set sweep.lower_rate=0.5 --set sweep.tilt_every=100 --set sweep.tilt_rate=8 --set sweep.raise_max=40)
 run ramp.log "${ramps[@]}" --set output.file=\"$tmp/ramp.h5\"
 grep -q "theta lowered continuously from 16 towards 6 deg at 0.5 deg per unit time (sweep.lower_rate), the gravity updated every 100 steps" \
   "$tmp/ramp.log" && grep -q "gravity: g = 1 at theta = 16 deg" "$tmp/ramp.log" || { echo "lowering: settings not logged"; cat "$tmp/ramp.log"; exit 1; }

@@ -102,6 +102,26 @@ TYPED_TEST(TiltRampTest, EveryKStepsItHoldsTheScheduledStaircase) {
   }
 }
 
+TYPED_TEST(TiltRampTest, AtItsEndItHolds) {
+  EngineSetup s = tilting_space();
+  const long steps = 10000;
+  const double end = 15, T1 = (end - theta0) / rate;  // reached halfway
+  for (double sign : {1.0, -1.0}) {  // a raise to 15 deg, and the mirror lowering to 5 deg
+    s.gravity = {1.0, sign * theta0};
+    auto engine = make_engine<TypeParam>(s, make_particles({{{10, 10, 10}}}));
+    TiltRamp ramp{sign * theta0, sign * rate, s.dt, 0, 1};
+    (sign > 0 ? ramp.hi : ramp.lo) = sign * end;
+    run_tilting(*engine, ramp, 1.0, steps, false);
+    EXPECT_EQ(ramp.theta_at(steps), sign * end);
+    // The ramp's closed form to T1, then the held gravity for the rest.
+    Vec3 expected = closed_form(T1) + ((steps * s.dt - T1) * gravity_at(end));
+    expected.x *= sign;
+    const HostParticles p = engine->host_state();
+    EXPECT_NEAR(p.v(0, 0), expected.x, 2e-9) << sign;
+    EXPECT_NEAR(p.v(0, 2), expected.z, 2e-9) << sign;
+  }
+}
+
 TEST(TiltRampEventDriven, FliesTheHeldGravities) {
   EngineSetup s = free_space();
   s.engine = "event_driven";
