@@ -17,12 +17,8 @@
 set -euo pipefail
 repose=$1
 here=$(dirname "$0")
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-source "$here/signal_when.sh"
+source "$here/sweep_helpers.sh"
 cp "$here/small_sweep.toml" "$tmp/sweep.toml"
-export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
-run() { local log=$1; shift; "$repose" sweep "$tmp/sweep.toml" "$@" > "$tmp/$log" 2>&1 || { cat "$tmp/$log"; exit 1; }; }
 
 # From 16 deg, once per window (8000 steps = 0.9765625 time units, 0.48828125 deg) against the
 # staged lowering of its windows; no raise (raise_max below the first raise stage).
@@ -79,21 +75,8 @@ print(f"lowering: stopped between {lo:.3f} and {hi:.3f} deg, at rest at {rest:.3
 PY
 "$repose" plot "$tmp/ramp.h5" --out "$tmp/plots" > "$tmp/plot.log" 2>&1 || { cat "$tmp/plot.log"; exit 1; }
 [[ -s $tmp/plots/ramp_tilt.png && -s $tmp/plots/ramp_tilt.pdf ]] || { echo "no ramp figure"; ls "$tmp/plots"; exit 1; }
-"$repose" sweep "$tmp/sweep.toml" "${ramps[@]}" --set output.file=\"$tmp/killed.h5\" > "$tmp/killed.log" 2>&1 &
-pid=$!
-signal_when "window 1 " "$tmp/killed.log" KILL
-[[ $rc -ne 0 ]] || { echo "the sweep finished before the kill"; exit 1; }
-"$repose" sweep "$tmp/sweep.toml" "${ramps[@]}" --set output.file=\"$tmp/killed.h5\" --status > "$tmp/status" 2>&1
-grep -q "^now: lowering; stage 0 at theta 16.000 (a continuous lowering), now at theta" "$tmp/status" || { cat "$tmp/status"; exit 1; }
-run resumed.log "${ramps[@]}" --set output.file=\"$tmp/killed.h5\" --resume
-grep -q "^resumed from .* after 0 stages and [0-9]* windows of the next" "$tmp/resumed.log" || { echo "not resumed mid-lowering"; head -3 "$tmp/resumed.log"; exit 1; }
-/usr/bin/python3 "$here/same_sweep.py" "$tmp/ramp.h5" "$tmp/killed.h5" "lowering resumed"
+killed_and_resumed "$tmp/ramp.h5" "^now: lowering; stage 0 at theta 16.000 (a continuous lowering), now at theta" "lowering resumed" "${ramps[@]}"
 
-refused() {
-  local key=$1; shift
-  if "$repose" sweep "$tmp/sweep.toml" "$@" --set output.file=\"$tmp/bad.h5\" > "$tmp/bad.log" 2>&1; then echo "accepted: $*"; exit 1; fi
-  grep -q "'sweep.$key'" "$tmp/bad.log" && ! ls "$tmp" | grep -q "^bad.h5" || { echo "refusal of $*:"; cat "$tmp/bad.log"; exit 1; }
-}
 refused lower_rate --set sweep.hold=true --set sweep.lower_rate=1 --set sweep.bisections=0
 refused lower_rate --set sweep.raise_from=5 --set sweep.lower_rate=1 --set sweep.bisections=0
 refused bisections --set sweep.lower_rate=1

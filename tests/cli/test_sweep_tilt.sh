@@ -16,12 +16,8 @@
 set -euo pipefail
 repose=$1
 here=$(dirname "$0")
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-source "$here/signal_when.sh"
+source "$here/sweep_helpers.sh"
 sed 's/^ke_stop = .*/ke_stop = 1e-4/' "$here/small_sweep.toml" > "$tmp/sweep.toml"
-export OMP_NUM_THREADS=2 OMP_PROC_BIND=false
-run() { local log=$1; shift; "$repose" sweep "$tmp/sweep.toml" "$@" > "$tmp/$log" 2>&1 || { cat "$tmp/$log"; exit 1; }; }
 run pile.log --set sweep.hold=true --set sweep.theta_start=5 --set sweep.max_windows=40 --set output.file=\"$tmp/pile.h5\"
 grep -q "^hold: done at 5.000 deg (stopped)" "$tmp/pile.log" || { echo "the pile did not come to rest"; tail -3 "$tmp/pile.log"; exit 1; }
 from=(--set scene.kind=\"state\" --set scene.state_file=\"$tmp/pile.h5.checkpoint\")
@@ -70,21 +66,8 @@ print(f"tilt: started between {lo:.3f} and {hi:.3f} deg, rows on the ramp")
 PY
 "$repose" plot "$tmp/tilt.h5" --out "$tmp/plots" > "$tmp/plot.log" 2>&1 || { cat "$tmp/plot.log"; exit 1; }
 [[ -s $tmp/plots/tilt_tilt.png && -s $tmp/plots/tilt_tilt.pdf ]] || { echo "no tilt figure"; ls "$tmp/plots"; exit 1; }
-"$repose" sweep "$tmp/sweep.toml" "${from[@]}" "${tilt[@]}" --set output.file=\"$tmp/killed.h5\" > "$tmp/killed.log" 2>&1 &
-pid=$!
-signal_when "window 1 " "$tmp/killed.log" KILL
-[[ $rc -ne 0 ]] || { echo "the tilt finished before the kill"; exit 1; }
-"$repose" sweep "$tmp/sweep.toml" "${from[@]}" "${tilt[@]}" --set output.file=\"$tmp/killed.h5\" --status > "$tmp/status" 2>&1
-grep -q "raising to theta_m; stage 0 at theta 14.000 (a continuous tilt), now at theta" "$tmp/status" || { cat "$tmp/status"; exit 1; }
-run resumed.log "${from[@]}" "${tilt[@]}" --set output.file=\"$tmp/killed.h5\" --resume
-grep -q "^resumed from .* after 0 stages and [0-9]* windows of the next" "$tmp/resumed.log" || { echo "not resumed mid-tilt"; head -3 "$tmp/resumed.log"; exit 1; }
-/usr/bin/python3 "$here/same_sweep.py" "$tmp/tilt.h5" "$tmp/killed.h5" "tilt resumed"
+killed_and_resumed "$tmp/tilt.h5" "raising to theta_m; stage 0 at theta 14.000 (a continuous tilt), now at theta" "tilt resumed" "${from[@]}" "${tilt[@]}"
 
-refused() {
-  local key=$1; shift
-  if "$repose" sweep "$tmp/sweep.toml" "$@" --set output.file=\"$tmp/bad.h5\" > "$tmp/bad.log" 2>&1; then echo "accepted: $*"; exit 1; fi
-  grep -q "'sweep.$key'" "$tmp/bad.log" && ! ls "$tmp" | grep -q "^bad.h5" || { echo "refusal of $*:"; cat "$tmp/bad.log"; exit 1; }
-}
 refused tilt_rate --set sweep.hold=true --set sweep.tilt_rate=1
 refused tilt_every --set sweep.tilt_rate=1 --set sweep.tilt_every=3000
 refused raise_from "${from[@]}" --set sweep.tilt_rate=1 --set sweep.raise_from=30
