@@ -151,6 +151,11 @@ class StageRunner {
       if (root())
         write_atomically(window_file(c_, k, w), [&](const std::string& tmp) {
           Hdf5File out(tmp);
+          // The group exists with the window's KE/N even where the analysis writes nothing
+          // (analysis.enabled = false), so that the stage can copy it.
+          out.group(window_group(k, w));
+          out.attribute(window_group(k, w), "ke_mean", st.ke_mean);
+          out.attribute(window_group(k, w), "ke_last", st.ke_last);
           out.set_prefix(window_group(k, w));
           analysis->write(out);
           out.close();

@@ -22,7 +22,8 @@ cp "$here/small_sweep.toml" "$tmp/sweep.toml"
 
 # From 16 deg, once per window (8000 steps = 0.9765625 time units, 0.48828125 deg) against the
 # staged lowering of its windows; no raise (raise_max below the first raise stage).
-exact=(--set run.dt=0.0001220703125 --set sweep.bisections=0 --set sweep.raise_max=6)
+# Without the analysis (it does not touch the trajectory): the windows then hold only their KE/N.
+exact=(--set run.dt=0.0001220703125 --set sweep.bisections=0 --set sweep.raise_max=6 --set analysis.enabled=false)
 run window.log "${exact[@]}" --set sweep.theta_start=16 --set sweep.lower_rate=0.5 --set sweep.tilt_every=8000 --set output.file=\"$tmp/window.h5\"
 run staged.log "${exact[@]}" --set sweep.theta_start=15.755828857421875 --set sweep.step=0.48828125 --set sweep.window=4000 \
   --set sweep.min_windows=2 --set sweep.max_windows=2 --set sweep.steady_tolerance=1e-9 --set output.file=\"$tmp/staged.h5\"
@@ -33,7 +34,10 @@ n_st = len(s["theta"])
 held = 16 - 0.5 * 2.0**-13 * (8000 * np.arange(n_st) + 8001 / 2)  # the ramp's angle at each window's mean force time
 assert np.array_equal(s["theta"][()], held), (s["theta"][()], held)
 assert list(s["outcome"][()]) == [3] * (n_st - 1) + [1] and list(w["outcome"][()]) == [1], (s["outcome"][()], w["outcome"][()])
-assert w["stage_0"].attrs["tilt_rate"] == -0.5
+assert w["stage_0"].attrs["tilt_rate"] == -0.5 and "analysis" not in w["stage_0"]
+means = [w[f"stage_0/windows/w_{i}"].attrs["ke_mean"] for i in range(len(w["stage_0/windows"]))]
+ke = w["stage_0/thermo/ke_trans"][()]
+assert np.allclose(means, ke.reshape(-1, 8).mean(axis=1), rtol=1e-12), "a window's ke_mean is not the mean of its rows"
 rows = lambda g, k: np.concatenate([g[f"stage_{i}/thermo/{k}"][()] for i in range(len(g["theta"]))])
 n = len(rows(s, "step"))
 m = len(rows(w, "step"))
