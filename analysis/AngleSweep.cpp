@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -88,8 +89,10 @@ std::string window_file(const RunConfig& c, int k, int w) {
   return c.output + ".stage_" + std::to_string(k) + ".w_" + std::to_string(w) + ".h5";
 }
 std::string window_group(int k, int w) { return stage_group(k) + "/windows/w_" + std::to_string(w); }
-const char* const thermo_fields[] = {"step", "time", "ke_trans", "ke_rot", "z_all"};
-constexpr int thermo_width = 5;
+// vx: the flowing spheres' mean downslope velocity, so that the flux and the momentum balance of
+// a ramp can be read from its rows.
+const char* const thermo_fields[] = {"step", "time", "ke_trans", "ke_rot", "z_all", "vx"};
+constexpr int thermo_width = 6;
 
 // Where a stage stands after its last completed window: what a resumed sweep continues it from
 // (with the engine's and the observers' states of that moment, kept beside it in the checkpoint).
@@ -252,7 +255,7 @@ class StageRunner {
       if (target != next_line) continue;
       const Thermo t = engine.thermo();
       const double n = std::max(1, t.n_flowing);
-      double row[thermo_width] = {double(t.step), t.time, t.ke_trans / n, t.ke_rot / n, t.z_all};
+      double row[thermo_width] = {double(t.step), t.time, t.ke_trans / n, t.ke_rot / n, t.z_all, t.vx};
       // Rank 0's numbers on every rank, so that no reduction rounding can part their decisions.
       if (mpi_world().size > 1) MPI_Bcast(row, thermo_width, MPI_DOUBLE, 0, MPI_COMM_WORLD);
       const double ke = row[2];
@@ -324,6 +327,19 @@ void save(const RunConfig& c, const Scene& scene, const Progress& p, AnalysisSta
   });
 }
 
+// A checkpoint from before the column vx has 5 values a row: vx was not recorded (NaN).
+std::vector<double> stage_thermo(const Hdf5Reader& in, const std::string& dataset) {
+  std::vector<double> rows = in.doubles(dataset);
+  const std::vector<hsize_t> shape = in.shape(dataset);
+  if (shape.size() != 2 || shape[1] != thermo_width - 1) return rows;
+  std::vector<double> padded;
+  for (std::size_t r = 0; r < rows.size(); r += thermo_width - 1) {
+    padded.insert(padded.end(), rows.begin() + r, rows.begin() + r + thermo_width - 1);
+    padded.push_back(std::numeric_limits<double>::quiet_NaN());
+  }
+  return padded;
+}
+
 Progress load(const RunConfig& c) {
   if (!std::ifstream(c.checkpoint))
     throw ConfigError(c.source + ": no sweep checkpoint " + c.checkpoint + " yet (key 'output.checkpoint'); start the sweep without --resume");
@@ -349,7 +365,7 @@ Progress load(const RunConfig& c) {
     p.stage.windows = int(sn[0]);
     p.stage.ke_last = sn[1];
     p.stage.means = in.doubles("/sweep_progress/stage/means");
-    p.stage.thermo = in.doubles("/sweep_progress/stage/thermo");
+    p.stage.thermo = stage_thermo(in, "/sweep_progress/stage/thermo");
     if (p.stage.windows < 1 || p.stage.means.size() != std::size_t(p.stage.windows) || p.stage.thermo.size() % thermo_width != 0)
       throw std::runtime_error(c.checkpoint + ": /sweep_progress/stage is inconsistent (windows, means and thermo rows disagree)");
   }

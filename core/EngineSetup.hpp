@@ -80,6 +80,7 @@ struct Thermo {
   double ke_trans = 0, ke_rot = 0, pe_grav = 0, elastic = 0;
   double diss_normal = 0, diss_tangential = 0, diss_sliding = 0;
   double z_flowing = 0, z_all = 0, sliding_fraction = 0, max_overlap = 0;
+  double vx = 0, vy = 0, vz = 0;  // the flowing spheres' centre-of-mass velocity (momentum / mass)
   int hard = 0;  // 1 when the event-driven engine ran (engine "event_driven", the hybrid's hard phase)
   double total() const {
     return ke_trans + ke_rot + pe_grav + elastic + diss_normal + diss_tangential + diss_sliding;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -42,13 +43,13 @@ namespace {
 
 const char* const thermo_fields[] = {"step", "time", "ke_trans", "ke_rot", "pe_grav", "elastic", "diss_normal",
                                      "diss_tangential", "diss_sliding", "z_flowing", "z_all", "sliding_fraction",
-                                     "max_overlap", "hard"};
+                                     "max_overlap", "hard", "vx", "vy", "vz"};
 
 std::vector<double> thermo_row(const Thermo& t) {
   const double n = std::max(1, t.n_flowing);
   return {double(t.step), t.time, t.ke_trans / n, t.ke_rot / n, t.pe_grav / n, t.elastic / n,
           t.diss_normal / n, t.diss_tangential / n, t.diss_sliding / n, t.z_flowing, t.z_all,
-          t.sliding_fraction, t.max_overlap, double(t.hard)};
+          t.sliding_fraction, t.max_overlap, double(t.hard), t.vx, t.vy, t.vz};
 }
 
 // The inverse for the log's ledger baseline (energies per particle: n_flowing = 1).
@@ -61,9 +62,13 @@ Thermo thermo_of_row(const std::vector<double>& r) {
 }
 
 void append_thermo(Hdf5File& out, const std::vector<double>& row) {
-  // (A checkpoint written before the column "hard" existed has shorter rows: soft, 0.)
-  for (std::size_t k = 0; k < std::size(thermo_fields); ++k)
-    out.append(std::string("/thermo/") + thermo_fields[k], k < row.size() ? row[k] : 0.0);
+  // A checkpoint written before the columns "hard" and "vx, vy, vz" existed has shorter rows:
+  // soft (0), velocity not recorded (NaN).
+  for (std::size_t k = 0; k < std::size(thermo_fields); ++k) {
+    const std::string field = thermo_fields[k];
+    const double missing = field == "hard" ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+    out.append("/thermo/" + field, k < row.size() ? row[k] : missing);
+  }
 }
 
 // This rank's particles at their rows (global-id order) of /particles/final.
@@ -134,6 +139,7 @@ std::string log_line(const Thermo& t, const Thermo& t0, double rate, bool ledger
   std::ostringstream o;
   o << "step " << std::setw(9) << t.step << "  t " << std::fixed << std::setprecision(3) << std::setw(9) << t.time
     << std::scientific << std::setprecision(4) << "  KE/N " << t.ke_trans / n << "  rot/N " << t.ke_rot / n
+    << std::setprecision(3) << "  vx " << t.vx
     << std::fixed << std::setprecision(3) << "  z " << t.z_flowing << " (" << t.z_all << " with base)"
     << std::scientific << std::setprecision(2) << "  ledger ";
   if (ledger) o << residual; else o << "off";

@@ -20,7 +20,7 @@ double sum_flowing(const Particles<Space>& p, F term) {
 // over all ranks (sum[] by MPI_SUM, max_overlap by MPI_MAX) before finish_thermo().
 struct ThermoSums {
   enum { n_flowing, ke_trans, ke_rot, pe_grav, elastic_n, elastic_t, diss_n, diss_t, diss_all,
-         contacts_flowing, contacts_base, contacts_sliding, count };
+         contacts_flowing, contacts_base, contacts_sliding, mass, px, py, pz, count };
   double sum[count] = {};
   double max_overlap = 0;
 };
@@ -55,6 +55,10 @@ ThermoSums thermo_sums(const Particles<Space>& p, const ContactStats<Space>& st,
   t.sum[S::contacts_flowing] = sum_flowing(p, KOKKOS_LAMBDA(int i) { return double(contacts(i, 0)); });
   t.sum[S::contacts_base] = sum_flowing(p, KOKKOS_LAMBDA(int i) { return double(contacts(i, 1)); });
   t.sum[S::contacts_sliding] = sum_flowing(p, KOKKOS_LAMBDA(int i) { return double(contacts(i, 2)); });
+  t.sum[S::mass] = sum_flowing(p, KOKKOS_LAMBDA(int i) { return m(i); });
+  t.sum[S::px] = sum_flowing(p, KOKKOS_LAMBDA(int i) { return m(i) * v(i, 0); });
+  t.sum[S::py] = sum_flowing(p, KOKKOS_LAMBDA(int i) { return m(i) * v(i, 1); });
+  t.sum[S::pz] = sum_flowing(p, KOKKOS_LAMBDA(int i) { return m(i) * v(i, 2); });
   double mo = 0;
   Kokkos::parallel_reduce("repose::max_overlap", Kokkos::RangePolicy<Space>(0, p.n),
       KOKKOS_LAMBDA(int i, double& a) { if (max_overlap(i) > a) a = max_overlap(i); }, Kokkos::Max<double>(mo));
@@ -87,6 +91,11 @@ inline Thermo finish_thermo(const ThermoSums& t, long step, double dt) {
   // Sliding contacts are counted from both sides of a flowing pair too: the fraction is per row entry.
   th.sliding_fraction = (cf + cb) > 0 ? cs / (cf + cb) : 0.0;
   th.max_overlap = t.max_overlap;
+  if (t.sum[S::mass] > 0) {
+    th.vx = t.sum[S::px] / t.sum[S::mass];
+    th.vy = t.sum[S::py] / t.sum[S::mass];
+    th.vz = t.sum[S::pz] / t.sum[S::mass];
+  }
   return th;
 }
 

@@ -67,6 +67,9 @@ set_tests_properties(test_mode PROPERTIES LABELS analysis)
 # Runs killed with SIGKILL and resumed from their checkpoints end bit for bit like uninterrupted ones.
 add_test(NAME test_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_restart PROPERTIES LABELS cli)
+# Checkpoints from before a thermo column existed resume, the column "not recorded" for their rows.
+add_test(NAME test_old_checkpoints COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_old_checkpoints.sh $<TARGET_FILE:repose>)
+set_tests_properties(test_old_checkpoints PROPERTIES LABELS cli)
 add_test(NAME test_state_scene COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_state_scene.sh $<TARGET_FILE:repose>)
 set_tests_properties(test_state_scene PROPERTIES LABELS cli)
 

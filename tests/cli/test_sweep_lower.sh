@@ -43,7 +43,7 @@ n = len(rows(s, "step"))
 m = len(rows(w, "step"))
 assert m == 8 * n_st and n in (m, m - 4), (n, m, n_st)  # stopped in the same window (or its first half)
 assert np.array_equal(rows(w, "step")[:n], rows(s, "step"))
-for k in ("ke_trans", "ke_rot", "z_all"):
+for k in ("ke_trans", "ke_rot", "z_all", "vx"):
     assert np.array_equal(rows(w, k)[:n], rows(s, k)), (k, np.abs(rows(w, k)[:n] / rows(s, k) - 1).max())
 print(f"lowering once per window: the staged lowering's {n} rows bit for bit, both stopped in window {n_st - 1}")
 PY

@@ -36,7 +36,7 @@ assert np.allclose(s["theta"][()], held, rtol=0, atol=1e-12), (s["theta"][()], h
 rows = lambda g, k: np.concatenate([g[f"stage_{i}/thermo/{k}"][()] for i in range(len(g["theta"]))])
 n = 24  # the staged raise's three stages: three windows of 8 rows
 assert len(rows(s, "step")) == n and np.array_equal(rows(w, "step")[:n], rows(s, "step")), (rows(w, "step"), rows(s, "step"))
-for k in ("ke_trans", "ke_rot", "z_all"):
+for k in ("ke_trans", "ke_rot", "z_all", "vx"):
     a, b = rows(w, k)[:n], rows(s, k)
     assert np.allclose(a, b, rtol=1e-9, atol=0), (k, np.abs(a / b - 1).max())
 print(f"tilt once per window: the staged raise's {n} rows, KE/N to {np.abs(rows(w, 'ke_trans')[:n] / rows(s, 'ke_trans') - 1).max():.1e}")

@@ -1,6 +1,6 @@
 // Conservation laws and rigid-body truths: the elastic frictionless gas conserves energy, the
-// energy ledger of a frictional chute closes with an error that converges as dt^2, and a sphere on
-// an incline rolls (a = 5/7 g sin theta) or slides (a = g (sin theta - mu cos theta)).
+// energy ledger of a frictional chute closes with an error that converges as dt^2, a colliding gas's
+// centre of mass falls freely, and a sphere on an incline rolls (a = 5/7 g sin theta) or slides (a = g (sin theta - mu cos theta)).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,6 +51,45 @@ TYPED_TEST(Conservation, ElasticGasConservesEnergy) {
   const double fine = gas_drift<TypeParam>(2.5e-5, 80000);  // dt / 4, the same 2 tau
   EXPECT_LT(coarse, 5e-4);
   EXPECT_LT(fine, coarse / 6) << "coarse " << coarse << " fine " << fine;
+}
+
+// The thermo's centre-of-mass velocity is the momentum over the mass (brute force at the start),
+// and contacts exchange momentum without creating any: a colliding frictional gas of two sizes,
+// periodic in x and y and open in z, falls as one body, v_cm(t) = v_cm(0) + g t.
+TYPED_TEST(Conservation, CentreOfMassFallsFreely) {
+  EngineSetup s = free_space(8, 8);
+  s.gravity = {1.0, 24.0};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Ball> balls;
+  for (int i = 0; i < 5; ++i) for (int j = 0; j < 5; ++j) for (int k = 0; k < 6; ++k) {
+    balls.push_back({{0.8 + 1.6 * i, 0.8 + 1.6 * j, 0.8 + 1.3 * k}, {u(rng), u(rng), u(rng)}});
+    balls.back().radius = (i + j + k) % 2 ? 0.5 : 0.35;
+  }
+  const HostParticles start = make_particles(balls);
+  double mass = 0, p[3] = {0, 0, 0};
+  for (int i = 0; i < start.n; ++i) {
+    mass += start.mass(i);
+    for (int d = 0; d < 3; ++d) p[d] += start.mass(i) * start.v(i, d);
+  }
+  auto engine = make_engine<TypeParam>(s, start);
+  const Thermo t0 = engine->thermo();
+  EXPECT_NEAR(t0.vx, p[0] / mass, 1e-15);
+  EXPECT_NEAR(t0.vy, p[1] / mass, 1e-15);
+  EXPECT_NEAR(t0.vz, p[2] / mass, 1e-15);
+  const long steps = 20000;  // 2 tau
+  engine->run(steps);
+  const Thermo t = engine->thermo();
+  const double time = steps * s.dt;
+  const Vec3 g = s.gravity.vector();
+  EXPECT_NEAR(t.vx, t0.vx + g.x * time, 1e-12);
+  EXPECT_NEAR(t.vy, t0.vy + g.y * time, 1e-12);
+  EXPECT_NEAR(t.vz, t0.vz + g.z * time, 1e-12);
+  // The spheres did collide: many are off their free flight.
+  const HostParticles end = engine->host_state();
+  int deflected = 0;
+  for (int i = 0; i < end.n; ++i) deflected += std::fabs(end.v(i, 0) - start.v(i, 0) - g.x * time) > 1e-3;
+  EXPECT_GT(deflected, start.n / 4);
 }
 
 // A small frictional chute (150 spheres on a 6 x 5 base) at 24 degrees, and its setup.

@@ -448,4 +448,38 @@ TEST(EventDrivenEngine, ContactsAreTheImpulsesOfTheWindow) {
   EXPECT_NEAR(engine.thermo().z_flowing, 2.0 * contacts / after.n, 1e-12);
 }
 
+// The thermo's centre-of-mass velocity through rough inelastic collisions in a periodic gas under
+// tilted gravity: collisions exchange momentum and create none, so v_cm(t) = v_cm(0) + g t.
+TEST(EventDrivenEngine, CentreOfMassFallsFreelyThroughCollisions) {
+  GasSpec spec;
+  spec.cells = 5;
+  spec.phi = 0.2;
+  const Gas gas = build_gas(spec);
+  EngineSetup s;
+  s.engine = "event_driven";
+  s.box = gas.box;
+  s.gravity = {1.0, 24.0};
+  s.dt = 1e-3;
+  s.event_driven.periodic_z = true;
+  s.event_driven.rule.e = 0.9;
+  s.event_driven.rule.mu = 0.4;
+  s.event_driven.rule.beta0 = 0.3;
+  double mass = 0, px = 0;
+  for (int i = 0; i < gas.particles.n; ++i) {
+    mass += gas.particles.mass(i);
+    px += gas.particles.mass(i) * gas.particles.v(i, 0);
+  }
+  using Host = Kokkos::DefaultHostExecutionSpace;
+  EventDrivenEngine<Host> engine(s, gas.particles, {});
+  const Thermo t0 = engine.thermo();
+  EXPECT_NEAR(t0.vx, px / mass, 1e-15);
+  engine.run(4000);  // 4 time units
+  ASSERT_GT(engine.system().counters().sphere, 2000);
+  const Thermo t = engine.thermo();
+  const Vec3 g = s.gravity.vector();
+  EXPECT_NEAR(t.vx, t0.vx + 4 * g.x, 1e-12);
+  EXPECT_NEAR(t.vy, t0.vy + 4 * g.y, 1e-12);
+  EXPECT_NEAR(t.vz, t0.vz + 4 * g.z, 1e-12);
+}
+
 }  // namespace repose::test
