@@ -163,16 +163,20 @@ class StageRunner {
           analysis->write(out);
           out.close();
         });
+      st.outcome = ramp_ ? ramp_outcome(w + 1 == windows, raising, st.ke_last) : outcome(part.means, w, raising, st.ke_last);
+      const bool goes_on = st.outcome == Outcome::WindowLimit && w + 1 < windows;
+      if (goes_on) {
+        part.windows = w + 1;
+        part.ke_last = st.ke_last;
+        done(part, engine, *analysis);
+      }
+      // Logged after the checkpoint: a window in the log is a window a resume will not repeat.
       log_ << "  theta " << std::fixed << std::setprecision(3) << (ramp_ ? ramp_->theta_at(engine.step()) : theta) << "  window " << w << std::scientific
            << std::setprecision(3) << "  KE/N mean " << st.ke_mean << "  last " << st.ke_last;
       if (s_.relaxation_test && !raising) log_ << "  " << describe(fit_relaxation(part.means));
       log_ << "\n" << std::flush;
-      st.outcome = ramp_ ? ramp_outcome(w + 1 == windows, raising, st.ke_last) : outcome(part.means, w, raising, st.ke_last);
-      if (st.outcome != Outcome::WindowLimit) break;
-      part.windows = w + 1;
-      part.ke_last = st.ke_last;
-      if (w + 1 < windows) done(part, engine, *analysis);
-      if (w + 1 < windows) stop_if_asked(c_, "after window " + std::to_string(w) + " of stage " + std::to_string(k));
+      if (!goes_on) break;
+      stop_if_asked(c_, "after window " + std::to_string(w) + " of stage " + std::to_string(k));
     }
     if (ramp_) st.theta_last = ramp_->theta_at(engine.step());
     if (ramp_ && st.outcome == (raising ? Outcome::Started : Outcome::Stopped)) find_crossing(part, raising, st);
