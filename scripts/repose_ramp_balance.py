@@ -10,6 +10,10 @@ centre-of-mass velocity). In a steady flow mu_b = tan(theta). Depth-averaged mod
 the steady one; then every ramp's mu_b against vx falls on one curve, whatever its rate, and a
 faster ramp stops lower only because its flow carries more momentum past the angle of repose.
 If the curves part, the friction remembers more than the speed (the flow's structure lags too).
+--steady adds flows held at one angle (a hold's stage file with depth profiles): their mean
+velocity vx = sum phi u_x / sum phi over the depth bins of the stage's averaged profiles (equal
+bins of one material: the mass-weighted mean), where steady flow has mu_b = tan(theta); the report
+gives each ramp's mu_b in that speed's bin minus tan(theta), in units of its error.
 
 dvx/dt is the slope of a straight line fitted to vx over --window T time units centred on each
 row (rows whose window would leave the stage are dropped). The rows are then binned in vx (bins
@@ -17,7 +21,8 @@ of --bin width, from 0): in each bin the mean mu_b, its standard error (the rows
 square root of the bin's time span in windows, the number of independent slopes) and the range of
 theta. Where two ramps share a bin the report gives their difference in units of its error.
 
-Usage: repose_ramp_balance.py [--window T] [--bin W] [--out DIR] [--stem NAME] LABEL=SWEEP.h5 ...
+Usage: repose_ramp_balance.py [--window T] [--bin W] [--steady LABEL=STAGE.h5 ...] [--out DIR] [--stem NAME]
+       LABEL=SWEEP.h5 ...
 Writes DIR/NAME.txt (one row per ramp and bin, then the pairwise differences) and DIR/NAME.png
 (mu_b against vx; vx against theta), both atomically."""
 import argparse
@@ -52,6 +57,22 @@ def ramps_of(path):
     return found
 
 
+def steady_of(path):
+    """(theta, vx) of every stage of a hold's file that has depth profiles."""
+    found = []
+    with h5py.File(path, "r") as f:
+        for name in sorted(k for k in f.get("sweep", {}) if k.startswith("stage_")):
+            st = f["sweep"][name]
+            if "analysis/profiles/packing_fraction" not in st:
+                continue
+            phi = st["analysis/profiles/packing_fraction"][()]
+            u = st["analysis/profiles/velocity"][()][:, 0]
+            found.append((float(st.attrs["theta"]), float(np.sum(phi * u) / np.sum(phi))))
+    if not found:
+        sys.exit(f"repose_ramp_balance: {path} has no stage with depth profiles (a hold run with the analysis)")
+    return found
+
+
 def basal_friction(ramp, window):
     """(time, theta, vx, mu_b) at the rows whose centred window of `window` time units fits in
     the stage, dvx/dt from a straight-line fit over it."""
@@ -82,7 +103,7 @@ def binned(t, theta, vx, mu, width, window):
     return out
 
 
-def report(labelled, window, width):
+def report(labelled, window, width, steady=()):
     lines = [f"# basal friction mu_b = tan(theta) - (dvx/dt) / (g cos theta); dvx/dt over {window:g} tau; vx bins of {width:g}",
              "# label  rate[deg/tau]  vx  mu_b  +-  rows  theta_min  theta_max"]
     tables = {}
@@ -98,6 +119,14 @@ def report(labelled, window, width):
                 ra, rb = tables[a][key], tables[b][key]
                 diff, err = ra[1] - rb[1], np.hypot(ra[2], rb[2])
                 lines.append(f"{a}  {b}  {ra[0]:.4f}  {diff:+.5f}  {diff / err if err > 0 else np.nan:+.2f}")
+    if steady:
+        lines.append("# steady  theta  vx  tan(theta)  ramp  mu_b(ramp in that bin) - tan(theta)  in units of its error")
+    for name, theta, vx in steady:
+        tan = np.tan(np.radians(theta))
+        for label in labels:
+            r = tables[label].get(int(np.floor(vx / width)))
+            if r is not None:
+                lines.append(f"{name}  {theta:.3f}  {vx:.4f}  {tan:.5f}  {label}  {r[1] - tan:+.5f}  {(r[1] - tan) / r[2] if r[2] > 0 else np.nan:+.2f}")
     return lines, tables
 
 
@@ -111,7 +140,7 @@ def atomic(path, write):
             os.remove(tmp)
 
 
-def figure(labelled, window, path):
+def figure(labelled, window, path, steady=()):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -120,6 +149,9 @@ def figure(labelled, window, path):
         t, theta, vx, mu = basal_friction(ramp, window)
         a.plot(vx, mu, lw=0.8, label=f"{label} ({ramp['rate']:+g} deg/tau)")
         b.plot(ramp["theta"], ramp["vx"], lw=0.8, label=label)
+    for name, theta, vx in steady:
+        a.plot(vx, np.tan(np.radians(theta)), "ks", ms=4)
+        a.annotate(f"{name} (steady)", (vx, np.tan(np.radians(theta))), fontsize=7, xytext=(3, 3), textcoords="offset points")
     a.set_xlabel("vx (centre of mass, sqrt(g d))")
     a.set_ylabel("mu_b = tan theta - (dvx/dt) / (g cos theta)")
     a.legend(fontsize=8)
@@ -137,6 +169,7 @@ def main(argv=None):
     ap.add_argument("--bin", type=float, default=0.05)
     ap.add_argument("--out", default=".")
     ap.add_argument("--stem", default="ramp_balance")
+    ap.add_argument("--steady", action="append", default=[], metavar="LABEL=STAGE.h5")
     a = ap.parse_args(argv)
     if a.window <= 0 or a.bin <= 0:
         sys.exit(f"repose_ramp_balance: --window ({a.window}) and --bin ({a.bin}) must be positive")
@@ -147,10 +180,17 @@ def main(argv=None):
             sys.exit(f"repose_ramp_balance: '{item}' is not LABEL=SWEEP.h5")
         found = ramps_of(path)
         labelled += [(label if len(found) == 1 else f"{label}:{r['stage']}", r) for r in found]
-    lines, _ = report(labelled, a.window, a.bin)
+    steady = []
+    for item in a.steady:
+        label, sep, path = item.partition("=")
+        if not sep:
+            sys.exit(f"repose_ramp_balance: --steady '{item}' is not LABEL=STAGE.h5")
+        found = steady_of(path)
+        steady += [(label if len(found) == 1 else f"{label}:{k}", theta, vx) for k, (theta, vx) in enumerate(found)]
+    lines, _ = report(labelled, a.window, a.bin, steady)
     txt = os.path.join(a.out, a.stem + ".txt")
     atomic(txt, lambda tmp: open(tmp, "w").write("\n".join(lines) + "\n"))
-    figure(labelled, a.window, os.path.join(a.out, a.stem + ".png"))
+    figure(labelled, a.window, os.path.join(a.out, a.stem + ".png"), steady)
     print("\n".join(lines))
 
 

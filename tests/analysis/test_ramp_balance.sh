@@ -9,8 +9,12 @@
 #   the first is -0.01 in every shared bin, at many times its error;
 # - with independent noise of 1e-4 on every vx, the bins' means lie within 4 of their standard
 #   errors of the exact friction;
+# - --steady: a hold whose profiles give vx = sum phi u / sum phi = V, at the model's steady angle
+#   for V (tan theta = mu(V)), lies on the ramps' friction (within the bin's spread, 0.0015); a hold
+#   at 0.5 deg more lies tan(theta + 0.5) - tan(theta) above it;
 # - the report and figure are written; a file whose vx is not recorded (NaN), one without a ramp
-#   stage and a window that is not positive are refused with a message, writing nothing.
+#   stage, a --steady file without profiles and a window that is not positive are refused with a
+#   message, writing nothing.
 #   test_ramp_balance.sh SCRIPT_DIR
 source "$(dirname "$0")/lib.sh"
 /usr/bin/python3 - "$tmp" "$scripts" <<'PY'
@@ -75,11 +79,31 @@ print("noisy vx: every bin within 4 standard errors of the exact friction")
 
 write(f"{tmp}/old.h5", fast, 0.05, vx=np.where(np.arange(len(fast)) < 10, np.nan, fast[:, 2]))
 write(f"{tmp}/staged.h5", fast, 0.05, tilt=False)
+
+z = np.arange(40) * 1.0
+phi = np.where(z < 36, 0.58, 0.2)
+u = 0.1 + 0.02 * (36**1.5 - np.clip(36 - z, 0, None)**1.5) / 36**0.5
+V = np.sum(phi * u) / np.sum(phi)
+steady_theta = np.degrees(np.arctan(0.33 + 0.06 * V))
+for name, theta in (("on", steady_theta), ("above", steady_theta + 0.5)):
+    with h5py.File(f"{tmp}/{name}.h5", "w") as f:
+        st = f.create_group("sweep/stage_0")
+        st.attrs["theta"] = theta
+        st["analysis/profiles/packing_fraction"] = phi
+        st["analysis/profiles/velocity"] = np.stack([u, 0 * u, 0 * u], axis=1)
+assert rb.steady_of(f"{tmp}/on.h5") == [(steady_theta, V)], (rb.steady_of(f"{tmp}/on.h5"), V)
+lines, _ = rb.report([("fast", rb.ramps_of(f"{tmp}/fast.h5")[0])], 2.0, 0.05,
+                     [("on", steady_theta, V), ("above", steady_theta + 0.5, V)])
+gap = {l.split()[0]: float(l.split()[5]) for l in lines if l.split()[0] in ("on", "above")}
+rise = np.tan(np.radians(steady_theta + 0.5)) - np.tan(np.radians(steady_theta))
+assert abs(gap["on"]) < 1.5e-3 and abs(gap["above"] + rise) < 1.5e-3, (gap, rise)
+print(f"steady flows: vx {V:.4f} on the ramp's friction ({gap['on']:+.1e}), 0.5 deg above it {gap['above']:+.4f} (tan step {rise:.4f})")
 PY
-/usr/bin/python3 "$scripts/repose_ramp_balance.py" fast="$tmp/fast.h5" slow="$tmp/slow.h5" --out "$tmp" --stem rb > "$tmp/rb.log"
-[[ -s $tmp/rb.png ]] && grep -q "^fast  slow  " "$tmp/rb.txt" || { echo "no report or figure"; ls "$tmp"; exit 1; }
+/usr/bin/python3 "$scripts/repose_ramp_balance.py" fast="$tmp/fast.h5" slow="$tmp/slow.h5" --steady on="$tmp/on.h5" --out "$tmp" --stem rb > "$tmp/rb.log"
+[[ -s $tmp/rb.png ]] && grep -q "^fast  slow  " "$tmp/rb.txt" && grep -q "^on  .*  slow  " "$tmp/rb.txt" || { echo "no report or figure"; ls "$tmp"; cat "$tmp/rb.txt"; exit 1; }
 refused "has no vx in every row" repose_ramp_balance.py old="$tmp/old.h5" --out "$tmp" --stem no1
 refused "has no ramp stage" repose_ramp_balance.py staged="$tmp/staged.h5" --out "$tmp" --stem no2
+refused "has no stage with depth profiles" repose_ramp_balance.py fast="$tmp/fast.h5" --steady x="$tmp/staged.h5" --out "$tmp" --stem no4
 refused "must be positive" repose_ramp_balance.py fast="$tmp/fast.h5" --window 0 --out "$tmp" --stem no3
-! ls "$tmp" | grep -q "^no[123]" || { echo "a refused run wrote a file"; ls "$tmp"; exit 1; }
+! ls "$tmp" | grep -q "^no[1234]" || { echo "a refused run wrote a file"; ls "$tmp"; exit 1; }
 echo "ramp balance ok"
