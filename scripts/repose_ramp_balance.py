@@ -162,6 +162,13 @@ def figure(labelled, window, path, steady=()):
     atomic(path, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
 
 
+def label_and_path(item):
+    label, sep, path = item.partition("=")
+    if not sep:
+        sys.exit(f"repose_ramp_balance: '{item}' is not LABEL=FILE.h5")
+    return label, path
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("ramps", nargs="+", metavar="LABEL=SWEEP.h5")
@@ -173,20 +180,13 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if a.window <= 0 or a.bin <= 0:
         sys.exit(f"repose_ramp_balance: --window ({a.window}) and --bin ({a.bin}) must be positive")
-    labelled = []
-    for item in a.ramps:
-        label, sep, path = item.partition("=")
-        if not sep:
-            sys.exit(f"repose_ramp_balance: '{item}' is not LABEL=SWEEP.h5")
+    labelled, steady = [], []
+    for label, path in map(label_and_path, a.ramps):
         found = ramps_of(path)
-        labelled += [(label if len(found) == 1 else f"{label}:{r['stage']}", r) for r in found]
-    steady = []
-    for item in a.steady:
-        label, sep, path = item.partition("=")
-        if not sep:
-            sys.exit(f"repose_ramp_balance: --steady '{item}' is not LABEL=STAGE.h5")
+        labelled += [(f"{label}:{r['stage']}" if len(found) > 1 else label, r) for r in found]
+    for label, path in map(label_and_path, a.steady):
         found = steady_of(path)
-        steady += [(label if len(found) == 1 else f"{label}:{k}", theta, vx) for k, (theta, vx) in enumerate(found)]
+        steady += [(f"{label}:{k}" if len(found) > 1 else label, theta, vx) for k, (theta, vx) in enumerate(found)]
     lines, _ = report(labelled, a.window, a.bin, steady)
     txt = os.path.join(a.out, a.stem + ".txt")
     atomic(txt, lambda tmp: open(tmp, "w").write("\n".join(lines) + "\n"))

@@ -401,23 +401,33 @@ TEST(OverlapRemoval, SeparatesWithoutTouchingMomentaAndMovesLittle) {
   EXPECT_NO_THROW(HardSphereSystem(s, p));
 }
 
-// The analysis stage's contacts are the window's collisions: every flowing sphere's velocity
-// change over the window is the sum of its contact forces times the window, divided by its mass
-// (a gas without gravity or walls: collisions are all that act), and z counts them.
-TEST(EventDrivenEngine, ContactsAreTheImpulsesOfTheWindow) {
+// A gas of 500 rough inelastic spheres (phi = 0.2) in a periodic cube, run by the event-driven
+// engine with gravity g at theta.
+Gas rough_gas() {
   GasSpec spec;
   spec.cells = 5;
   spec.phi = 0.2;
-  const Gas gas = build_gas(spec);
+  return build_gas(spec);
+}
+EngineSetup rough_gas_setup(const Gas& gas, Gravity gravity) {
   EngineSetup s;
   s.engine = "event_driven";
   s.box = gas.box;
-  s.gravity = {0.0, 0.0};
+  s.gravity = gravity;
   s.dt = 1e-3;
   s.event_driven.periodic_z = true;
   s.event_driven.rule.e = 0.9;
   s.event_driven.rule.mu = 0.4;
   s.event_driven.rule.beta0 = 0.3;
+  return s;
+}
+
+// The analysis stage's contacts are the window's collisions: every flowing sphere's velocity
+// change over the window is the sum of its contact forces times the window, divided by its mass
+// (a gas without gravity or walls: collisions are all that act), and z counts them.
+TEST(EventDrivenEngine, ContactsAreTheImpulsesOfTheWindow) {
+  const Gas gas = rough_gas();
+  EngineSetup s = rough_gas_setup(gas, {0.0, 0.0});
   s.event_driven.contact_window = 0.2;
   using Host = Kokkos::DefaultHostExecutionSpace;
   EventDrivenEngine<Host> engine(s, gas.particles, {});
@@ -451,19 +461,8 @@ TEST(EventDrivenEngine, ContactsAreTheImpulsesOfTheWindow) {
 // The thermo's centre-of-mass velocity through rough inelastic collisions in a periodic gas under
 // tilted gravity: collisions exchange momentum and create none, so v_cm(t) = v_cm(0) + g t.
 TEST(EventDrivenEngine, CentreOfMassFallsFreelyThroughCollisions) {
-  GasSpec spec;
-  spec.cells = 5;
-  spec.phi = 0.2;
-  const Gas gas = build_gas(spec);
-  EngineSetup s;
-  s.engine = "event_driven";
-  s.box = gas.box;
-  s.gravity = {1.0, 24.0};
-  s.dt = 1e-3;
-  s.event_driven.periodic_z = true;
-  s.event_driven.rule.e = 0.9;
-  s.event_driven.rule.mu = 0.4;
-  s.event_driven.rule.beta0 = 0.3;
+  const Gas gas = rough_gas();
+  const EngineSetup s = rough_gas_setup(gas, {1.0, 24.0});
   double mass = 0, px = 0;
   for (int i = 0; i < gas.particles.n; ++i) {
     mass += gas.particles.mass(i);
