@@ -16,7 +16,9 @@ bins of one material: the mass-weighted mean), where steady flow has mu_b = tan(
 gives each ramp's mu_b in that speed's bin minus tan(theta), in units of its error.
 
 dvx/dt is the slope of a straight line fitted to vx over --window T time units centred on each
-row (rows whose window would leave the stage are dropped). The rows are then binned in vx (bins
+row (rows whose window would leave the stage are dropped), and the row's speed is that line's
+value at its centre, so that the pile's elastic oscillation (a period of about 1 tau) is averaged
+out of both. The rows are then binned in vx (bins
 of --bin width, from 0): in each bin the mean mu_b, its standard error (the rows' spread over the
 square root of the bin's time span in windows, the number of independent slopes) and the range of
 theta. Where two ramps share a bin the report gives their difference in units of its error.
@@ -75,18 +77,18 @@ def steady_of(path):
 
 def basal_friction(ramp, window):
     """(time, theta, vx, mu_b) at the rows whose centred window of `window` time units fits in
-    the stage, dvx/dt from a straight-line fit over it."""
+    the stage, dvx/dt and vx from a straight-line fit over it (its slope, its value at the row)."""
     t, vx, theta = ramp["time"], ramp["vx"], ramp["theta"]
     half = window / 2
     keep = (t - t[0] >= half) & (t[-1] - t >= half)
     rows = np.flatnonzero(keep)
     if len(rows) == 0:
         sys.exit(f"repose_ramp_balance: {ramp['stage']} spans {t[-1] - t[0]:.3g} time units, less than --window {window}")
-    slope = np.array([np.polyfit(t[sel] - t[i], vx[sel], 1)[0]
-                      for i in rows for sel in [np.abs(t - t[i]) <= half + 1e-9 * window]])
+    fits = np.array([np.polyfit(t[sel] - t[i], vx[sel], 1)
+                     for i in rows for sel in [np.abs(t - t[i]) <= half + 1e-9 * window]])
     rad = np.radians(theta[rows])
-    mu = np.tan(rad) - slope / (ramp["g"] * np.cos(rad))
-    return t[rows], theta[rows], vx[rows], mu
+    mu = np.tan(rad) - fits[:, 0] / (ramp["g"] * np.cos(rad))
+    return t[rows], theta[rows], fits[:, 1], mu
 
 
 def binned(t, theta, vx, mu, width, window):
@@ -148,7 +150,8 @@ def figure(labelled, window, path, steady=()):
     for label, ramp in labelled:
         t, theta, vx, mu = basal_friction(ramp, window)
         a.plot(vx, mu, lw=0.8, label=f"{label} ({ramp['rate']:+g} deg/tau)")
-        b.plot(ramp["theta"], ramp["vx"], lw=0.8, label=label)
+        b.plot(ramp["theta"], ramp["vx"], lw=0.4, alpha=0.5, color=a.lines[-1].get_color())
+        b.plot(theta, vx, lw=1.0, color=a.lines[-1].get_color(), label=f"{label}, over {window:g} tau")
     for name, theta, vx in steady:
         a.plot(vx, np.tan(np.radians(theta)), "ks", ms=4)
         a.annotate(f"{name} (steady)", (vx, np.tan(np.radians(theta))), fontsize=7, xytext=(3, 3), textcoords="offset points")
@@ -156,7 +159,8 @@ def figure(labelled, window, path, steady=()):
     a.set_ylabel("mu_b = tan theta - (dvx/dt) / (g cos theta)")
     a.legend(fontsize=8)
     b.set_xlabel("theta (deg)")
-    b.set_ylabel("vx")
+    b.set_ylabel("vx (thin: every row)")
+    b.legend(fontsize=8)
     b.invert_xaxis()
     fig.tight_layout()
     atomic(path, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
