@@ -166,10 +166,10 @@ def figure(labelled, window, path, steady=()):
     atomic(path, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
 
 
-def label_and_path(item):
+def label_and_path(item, who="repose_ramp_balance"):
     label, sep, path = item.partition("=")
     if not sep:
-        sys.exit(f"repose_ramp_balance: '{item}' is not LABEL=FILE.h5")
+        sys.exit(f"{who}: '{item}' is not LABEL=FILE.h5")
     return label, path
 
 

@@ -47,6 +47,9 @@ set_tests_properties(test_history PROPERTIES LABELS analysis)
 # The momentum balance of a ramp: the basal friction from vx against a depth-averaged model.
 add_test(NAME test_ramp_balance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_ramp_balance.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_ramp_balance PROPERTIES LABELS analysis)
+# A ramp's level crossings, angles and slips against closed-form KE/N rows.
+add_test(NAME test_ramp_events COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_ramp_events.sh ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(test_ramp_events PROPERTIES LABELS analysis)
 # The structure of a pile at rest (phi, z, rattlers, friction mobilisation) against a lattice with known answers.
 add_test(NAME test_pile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_pile.sh ${PROJECT_SOURCE_DIR}/scripts)
 set_tests_properties(test_pile PROPERTIES LABELS analysis)
